@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(shearcell VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SHEARCELL_WERROR "Treat warnings as errors" OFF)
+set(SHEARCELL_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
+
+# Our own targets get the strict warnings; third-party headers come in as SYSTEM includes.
+add_library(shearcell_warnings INTERFACE)
+target_compile_options(shearcell_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
+  $<$<BOOL:${SHEARCELL_WERROR}>:-Werror>)
+if(SHEARCELL_SANITIZE)
+  add_compile_options(-fsanitize=${SHEARCELL_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${SHEARCELL_SANITIZE})
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(GTest REQUIRED)
+
+# Version string compiled into trajectories and /v1/service-info.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE SHEARCELL_GIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SHEARCELL_GIT)
+  set(SHEARCELL_GIT "unknown")
+endif()
+set(SHEARCELL_VERSION_STRING "${PROJECT_VERSION}+${SHEARCELL_GIT}")
+
+add_subdirectory(core)
+add_subdirectory(server)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,6 @@
+file(GLOB BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(b ${BENCHES})
+  get_filename_component(name ${b} NAME_WE)
+  add_executable(${name} ${b})
+  target_link_libraries(${name} PRIVATE shearcell_core shearcell_json shearcell_io shearcell_warnings)
+endforeach()

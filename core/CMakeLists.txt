@@ -1,0 +1,10 @@
+# The engine: pure C++ and Eigen, no I/O, no threads that outlive a call.
+file(GLOB SHEARCELL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(shearcell_core STATIC ${SHEARCELL_CORE_SOURCES})
+target_include_directories(shearcell_core PUBLIC include PRIVATE src)
+target_link_libraries(shearcell_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE shearcell_warnings)
+
+add_subdirectory(json)      # scene codec (nlohmann-json)
+add_subdirectory(io)        # trajectories and checkpoints (HDF5)
+add_subdirectory(analysis)  # critical state, distributions, fits
+add_subdirectory(cli)       # the `shearcell` command line

@@ -1,0 +1,34 @@
+// Discs in structure-of-arrays form: the hot per-step arrays (positions, velocities,
+// forces) apart from the cold per-disc constants (radius, mass, kind).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace shearcell {
+
+/// kind of a disc, as stored in trajectories: 0 free, 1 bottom wall, 2 top wall.
+enum class DiscKind : std::int32_t { free = 0, bottom_wall = 1, top_wall = 2 };
+
+struct DiscState {
+  // hot: advanced every step
+  std::vector<double> x, y;            ///< centre
+  std::vector<double> vx, vy;          ///< velocity
+  std::vector<double> angle, omega;    ///< theta, angular velocity about z
+  std::vector<double> fx, fy, torque;  ///< of the last force pass (torque after the threshold)
+  std::vector<double> contact_torque;  ///< torque before the threshold (stress asymmetry)
+  std::vector<double> normal_sum;      ///< S_i = sum |f_n| over the contacts of i
+  std::vector<std::uint8_t> blocked;   ///< 1 where mu_c blocked the disc in the last pass
+  // cold: fixed for the run
+  std::vector<double> radius, mass, inertia, inv_mass, inv_inertia;
+  std::vector<DiscKind> kind;
+  std::vector<std::int64_t> id;  ///< stable identity (row index at creation)
+
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  /// Appends a disc at rest; mass and inertia from the areal density.
+  std::size_t add(double px, double py, double r, double density, DiscKind k);
+};
+
+}  // namespace shearcell

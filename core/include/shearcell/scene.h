@@ -1,0 +1,177 @@
+// The scene: everything one run needs, as validated C++ values.
+// Field names mirror the JSON keys of api/scene.schema.json (see shared design scene.md);
+// the JSON codec (core/json) is the only code that knows the text form.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace shearcell {
+
+using Vec2 = std::array<double, 2>;
+
+enum class NormalModel { hertz, linear };
+
+/// Normal law, physics.md "Normal force": f_n = [k_n sqrt(R_ij) h^{3/2} - gamma_n m_ij v_n] n
+/// (hertz) or [k_n h - gamma_n m_ij v_n] n (linear), clamped at zero (no tension).
+struct NormalLaw {
+  NormalModel model = NormalModel::hertz;
+  double stiffness = 0;  ///< k_n
+  double damping = 0;    ///< gamma_n (mass-scaled: multiplies m_ij)
+};
+
+/// A Luding spring (tangential or rolling), physics.md: trial force -k R_ij xi - gamma m_ij v,
+/// static while |f| <= mu_static |f_n|, else kinetic at mu_dynamic |f_n| with the spring reset.
+struct SpringLaw {
+  double stiffness = 0;   ///< k_t or k_r (multiplied by R_ij)
+  double damping = 0;     ///< gamma_t or gamma_r (mass-scaled)
+  double mu_static = 0;   ///< mu_s or mu_r,s
+  double mu_dynamic = 0;  ///< mu_d or mu_r,d (<= mu_static; defaults to 0.8 mu_static)
+};
+
+/// Rotation threshold, physics.md: |T_i| < mu_c R_i sum|f_n| blocks disc i (T_i = omega_i = 0).
+struct RotationThreshold {
+  double mu_c = 0;
+};
+
+/// The contact model of a stage. An absent block is a law that is not computed.
+struct ContactModel {
+  NormalLaw normal;
+  std::optional<SpringLaw> tangential;
+  std::optional<SpringLaw> rolling;
+  std::optional<RotationThreshold> rotation_threshold;
+};
+
+enum class RadiusDistribution { uniform_mass, uniform_radius, monodisperse };
+
+struct RadiusSpec {
+  RadiusDistribution distribution = RadiusDistribution::uniform_mass;
+  double min = 0.25;  ///< R_min (the only radius for monodisperse)
+  double max = 1.0;   ///< R_max
+};
+
+/// One disc of an explicitly listed scene.
+struct ListedDisc {
+  Vec2 position{0, 0};
+  double radius = 0;
+  Vec2 velocity{0, 0};
+  double angular_velocity = 0;
+};
+
+/// Where the discs come from: generated, listed, or a prepared packing.
+struct Particles {
+  double density = 1.0;  ///< areal density rho: m = rho pi R^2
+  // generated
+  std::int64_t count = 0;  ///< free discs (wall discs come on top)
+  RadiusSpec radius;
+  double initial_solid_fraction = 0.3;  ///< the dilute random start
+  // listed
+  std::vector<ListedDisc> discs;
+  // prepared packing: a checkpoint (full state) or a trajectory frame (fresh springs)
+  std::optional<std::string> from_file;
+  std::optional<std::string> from_job;  ///< service only: resolved to from_file before the run
+  std::optional<std::int64_t> frame;
+
+  bool listed() const { return !discs.empty(); }
+  bool from_packing() const { return from_file.has_value() || from_job.has_value(); }
+};
+
+enum class BoundaryType { periodic, lees_edwards, walls };
+
+/// Cell-height control for Lees-Edwards under pressure: M L_y'' = L_x (s_yy - s_conf) - g L_y'.
+struct Barostat {
+  std::optional<double> mass;     ///< M_b; default chosen by the engine (documented in api/)
+  std::optional<double> damping;  ///< gamma_b; default critical-ish damping
+};
+
+struct Boundary {
+  BoundaryType type = BoundaryType::periodic;
+  std::optional<double> confining_pressure;  ///< sigma_conf
+  std::optional<double> solid_fraction;      ///< lees_edwards at constant volume
+  std::optional<Vec2> box;                   ///< [L_x, L_y] for listed discs
+  double aspect_ratio = 1.0;                 ///< walls: L_z / L_x of the prepared sample
+  std::optional<double> wall_disc_radius;    ///< walls: default the mean radius
+  std::optional<double> wall_mass;           ///< walls: default the mass of the top wall's discs
+  Barostat barostat;
+};
+
+enum class StageKind { compress, shear, relax, run };
+
+/// Stop criteria of compress and relax; every one given must hold.
+struct StopCriteria {
+  std::optional<double> kinetic_energy_per_disc;
+  std::optional<double> pressure_tolerance;  ///< relative |p - sigma_conf| / sigma_conf
+};
+
+struct Stage {
+  StageKind kind = StageKind::run;
+  StopCriteria until;
+  std::optional<std::int64_t> max_steps;  ///< compress/relax: reaching it fails the run
+  std::optional<double> solid_fraction;   ///< compress: to this solid fraction (else to pressure)
+  std::optional<double> inertial_number;  ///< shear: gamma_dot = I sqrt(sigma/rho) / <d>
+  std::optional<double> shear_rate;       ///< shear: gamma_dot directly
+  std::optional<double> strain;           ///< shear: total strain of the stage
+  std::optional<std::int64_t> steps;      ///< shear, relax, run
+  std::optional<double> time;             ///< run
+  /// The stage's contact model, already merged with the scene's (overrides resolved).
+  std::optional<ContactModel> contact;
+};
+
+enum class Preset { none, fast, balanced, accurate };
+
+struct Integration {
+  std::optional<double> dt;                      ///< absolute time step
+  std::optional<double> dt_fraction;             ///< of the estimated contact time t_c
+  std::optional<double> characteristic_overlap;  ///< h* for the Hertz stiffness estimate
+  double max_overlap = 0.1;                      ///< h / R_ij that stops the run
+  Preset preset = Preset::none;
+  double skin = 0.0;  ///< Verlet skin; 0 = chosen by the engine (0.3 <R>)
+};
+
+enum class IntervalUnit { steps, strain, time, seconds };
+
+struct Interval {
+  IntervalUnit unit = IntervalUnit::steps;
+  double value = 0;
+};
+
+/// What the trajectory stores; radius, mass, id and kind are always stored.
+struct OutputFields {
+  bool position = true;
+  bool velocity = true;
+  bool angle = true;
+  bool angular_velocity = true;
+  bool force = false;
+  bool torque = false;
+  bool contacts = false;
+};
+
+struct Output {
+  std::optional<Interval> observables_every;
+  std::optional<Interval> frames_every;
+  std::optional<Interval> checkpoint_every;
+  OutputFields fields;
+};
+
+struct Scene {
+  std::string name;
+  std::uint64_t seed = 1;
+  Particles particles;
+  ContactModel contact;
+  Boundary boundary;
+  std::vector<Stage> protocol;
+  Integration integration;
+  Output output;
+};
+
+const char* to_string(NormalModel m);
+const char* to_string(RadiusDistribution d);
+const char* to_string(BoundaryType t);
+const char* to_string(StageKind k);
+const char* to_string(IntervalUnit u);
+const char* to_string(Preset p);
+
+}  // namespace shearcell

@@ -1,0 +1,58 @@
+// Writes one run's trajectory in the H5MD 1.1 layout of shared design trajectory.md.
+// The only code in the project that includes hdf5.h lives in core/io.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "shearcell/observables.h"
+#include "shearcell/scene.h"
+#include "shearcell/simulation.h"
+
+namespace shearcell::io {
+
+/// Every I/O failure: the message names the file and what to do.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct TrajectoryHeader {
+  std::string scene_json;  ///< the submitted scene, verbatim
+  std::uint64_t seed = 0;
+  RunInfo info;
+  OutputFields fields;
+  BoundaryType boundary = BoundaryType::periodic;
+  std::string code_version;  ///< SHEARCELL_VERSION_STRING
+  std::string build_flags;
+};
+
+class TrajectoryWriter {
+ public:
+  /// Creates (truncating) `path`. Throws IoError with a clear message on failure.
+  TrajectoryWriter(const std::string& path, const TrajectoryHeader& header);
+  /// Reopens an existing trajectory to continue a resumed run: frames and observable
+  /// records beyond the given counts are dropped first.
+  static std::unique_ptr<TrajectoryWriter> reopen_for_resume(const std::string& path,
+                                                             std::int64_t frames_kept,
+                                                             std::int64_t observables_kept);
+  ~TrajectoryWriter();
+  TrajectoryWriter(const TrajectoryWriter&) = delete;
+  TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
+
+  /// The first frame also writes the time-independent radius, mass, id and kind.
+  void write_frame(const Frame& frame);
+  void write_observables(const ObservableRecord& record);
+  /// Flushes to disk: after it returns, a reader sees everything written so far, even if
+  /// this process is then killed.
+  void flush();
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace shearcell::io

@@ -1,0 +1,49 @@
+// The JSON edge of the core: the one file that owns the scene's field names.
+// Parsing validates everything and reports every problem at once, each with the JSON
+// Pointer of the offending field; nothing here throws on bad input.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shearcell/observables.h"
+#include "shearcell/scene.h"
+#include "shearcell/simulation.h"
+
+namespace shearcell::json {
+
+/// One validation problem: where (RFC 6901 pointer into the submitted document) and what.
+struct FieldError {
+  std::string pointer;  ///< e.g. "/particles/discs/3/radius"; "" for the document itself
+  std::string detail;   ///< e.g. "must be > 0"; unknown fields: "unknown field; did you mean 'x'?"
+};
+
+struct SceneLimits {
+  std::int64_t max_particles = 1'000'000;
+  std::int64_t max_steps = 1'000'000'000;  ///< per stage, where the stage says steps
+};
+
+struct ParsedScene {
+  std::optional<Scene> scene;      ///< set iff errors is empty
+  std::vector<FieldError> errors;  ///< every problem found, in document order
+};
+
+/// Parses text (malformed JSON is one error at pointer "" with the parser's position).
+ParsedScene parse_scene(const std::string& text, const SceneLimits& limits = {});
+ParsedScene parse_scene(const nlohmann::json& doc, const SceneLimits& limits = {});
+
+/// The scene with every default made explicit (what the run actually uses).
+nlohmann::json to_json(const Scene& scene);
+
+nlohmann::json to_json(const ObservableRecord& record);  ///< trajectory.md names
+nlohmann::json to_json(const Progress& progress);        ///< service.md progress object
+nlohmann::json to_json(const RunInfo& info);
+nlohmann::json to_json(const Failure& failure);          ///< {kind, message, step?, disc?, hint?}
+
+/// Non-finite doubles are never written as bare JSON: this returns false when any number in
+/// the document is NaN or infinite (callers treat that as numerical_instability).
+bool all_finite(const nlohmann::json& doc);
+
+}  // namespace shearcell::json

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian packages shearcell builds, tests and benchmarks with.
+# Idempotent: only missing packages are installed, so a prepared machine pays nothing.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git curl
+  libeigen3-dev libcpp-httplib-dev nlohmann-json3-dev libhdf5-dev hdf5-tools libgtest-dev
+  python3-numpy python3-h5py python3-matplotlib python3-pytest python3-venv
+)
+[ "${WITH_LAMMPS:-0}" = 1 ] && packages+=(lammps)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+sudo_cmd=()
+[ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+"${sudo_cmd[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,11 @@
+# shearcelld: owned by the server work; see server/README or the top-level README.
+file(GLOB SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER SRC EXCLUDE REGEX ".*/main\\.cpp$")
+if(SRC)
+  add_library(shearcell_server STATIC ${SRC})
+  target_include_directories(shearcell_server PUBLIC include PRIVATE src)
+  target_link_libraries(shearcell_server PUBLIC shearcell_core shearcell_json shearcell_io shearcell_analysis PkgConfig::HTTPLIB Threads::Threads PRIVATE shearcell_warnings)
+  target_compile_definitions(shearcell_server PRIVATE SHEARCELL_VERSION_STRING="${SHEARCELL_VERSION_STRING}")
+  add_executable(shearcelld src/main.cpp)
+  target_link_libraries(shearcelld PRIVATE shearcell_server shearcell_warnings)
+endif()

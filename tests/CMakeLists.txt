@@ -1,0 +1,7 @@
+include(GoogleTest)
+# One folder per layer; each owns its CMakeLists.
+foreach(suite core json io analysis server client)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
