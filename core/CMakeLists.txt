@@ -5,6 +5,6 @@ target_include_directories(shearcell_core PUBLIC include PRIVATE src)
 target_link_libraries(shearcell_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE shearcell_warnings)
 
 add_subdirectory(json)      # scene codec (nlohmann-json)
-add_subdirectory(io)        # trajectories and checkpoints (HDF5)
 add_subdirectory(analysis)  # critical state, distributions, fits
+add_subdirectory(io)        # trajectories, checkpoints, the run recorder (HDF5)
 add_subdirectory(cli)       # the `shearcell` command line
