@@ -5,8 +5,8 @@
 namespace shearcell {
 
 void DiscState::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &vx, &vy, &angle, &omega, &fx, &fy, &torque, &contact_torque,
-                  &normal_sum, &radius, &mass, &inertia, &inv_mass, &inv_inertia}) {
+  for (auto* v : {&x, &y, &vx, &vy, &angle, &omega, &fx, &fy, &torque, &contact_torque, &normal_sum,
+                  &radius, &mass, &inertia, &inv_mass, &inv_inertia}) {
     v->resize(n, 0.0);
   }
   blocked.resize(n, 0);

@@ -4,61 +4,84 @@
 
 namespace shearcell {
 
-const char* to_string(NormalModel m) { return m == NormalModel::hertz ? "hertz" : "linear"; }
+const char* to_string(NormalModel m) {
+  return m == NormalModel::hertz ? "hertz" : "linear";
+}
 
 const char* to_string(RadiusDistribution d) {
   switch (d) {
-    case RadiusDistribution::uniform_mass: return "uniform_mass";
-    case RadiusDistribution::uniform_radius: return "uniform_radius";
-    case RadiusDistribution::monodisperse: return "monodisperse";
+    case RadiusDistribution::uniform_mass:
+      return "uniform_mass";
+    case RadiusDistribution::uniform_radius:
+      return "uniform_radius";
+    case RadiusDistribution::monodisperse:
+      return "monodisperse";
   }
   return "?";
 }
 
 const char* to_string(BoundaryType t) {
   switch (t) {
-    case BoundaryType::periodic: return "periodic";
-    case BoundaryType::lees_edwards: return "lees_edwards";
-    case BoundaryType::walls: return "walls";
+    case BoundaryType::periodic:
+      return "periodic";
+    case BoundaryType::lees_edwards:
+      return "lees_edwards";
+    case BoundaryType::walls:
+      return "walls";
   }
   return "?";
 }
 
 const char* to_string(StageKind k) {
   switch (k) {
-    case StageKind::compress: return "compress";
-    case StageKind::shear: return "shear";
-    case StageKind::relax: return "relax";
-    case StageKind::run: return "run";
+    case StageKind::compress:
+      return "compress";
+    case StageKind::shear:
+      return "shear";
+    case StageKind::relax:
+      return "relax";
+    case StageKind::run:
+      return "run";
   }
   return "?";
 }
 
 const char* to_string(IntervalUnit u) {
   switch (u) {
-    case IntervalUnit::steps: return "steps";
-    case IntervalUnit::strain: return "strain";
-    case IntervalUnit::time: return "time";
-    case IntervalUnit::seconds: return "seconds";
+    case IntervalUnit::steps:
+      return "steps";
+    case IntervalUnit::strain:
+      return "strain";
+    case IntervalUnit::time:
+      return "time";
+    case IntervalUnit::seconds:
+      return "seconds";
   }
   return "?";
 }
 
 const char* to_string(Preset p) {
   switch (p) {
-    case Preset::none: return "none";
-    case Preset::fast: return "fast";
-    case Preset::balanced: return "balanced";
-    case Preset::accurate: return "accurate";
+    case Preset::none:
+      return "none";
+    case Preset::fast:
+      return "fast";
+    case Preset::balanced:
+      return "balanced";
+    case Preset::accurate:
+      return "accurate";
   }
   return "?";
 }
 
 const char* to_string(RunStatus s) {
   switch (s) {
-    case RunStatus::succeeded: return "succeeded";
-    case RunStatus::failed: return "failed";
-    case RunStatus::cancelled: return "cancelled";
+    case RunStatus::succeeded:
+      return "succeeded";
+    case RunStatus::failed:
+      return "failed";
+    case RunStatus::cancelled:
+      return "cancelled";
   }
   return "?";
 }

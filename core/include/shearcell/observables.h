@@ -33,7 +33,7 @@ struct ObservableRecord {
   double strain = 0;  ///< accumulated shear strain of the run
   double kinetic_energy = 0, rotational_energy = 0;
   double blocked_fraction = 0, sliding_fraction = 0;
-  double wall_gap = 0;  ///< walls: L_z; else the cell height L_y
+  double wall_gap = 0;        ///< walls: L_z; else the cell height L_y
   double pressure_error = 0;  ///< (sigma_yy or p) relative to sigma_conf; 0 without pressure
 
   template <class F>
@@ -61,9 +61,8 @@ struct ObservableRecord {
   }
   template <class F>
   void for_each_scalar(F&& f) {
-    std::as_const(*this).for_each_scalar([&](const char* name, const double& v) {
-      f(name, const_cast<double&>(v));
-    });
+    std::as_const(*this).for_each_scalar(
+        [&](const char* name, const double& v) { f(name, const_cast<double&>(v)); });
   }
   template <class F>
   void for_each_tensor(F&& f) const {
@@ -73,9 +72,8 @@ struct ObservableRecord {
   }
   template <class F>
   void for_each_tensor(F&& f) {
-    std::as_const(*this).for_each_tensor([&](const char* name, const Mat2& v) {
-      f(name, const_cast<Mat2&>(v));
-    });
+    std::as_const(*this).for_each_tensor(
+        [&](const char* name, const Mat2& v) { f(name, const_cast<Mat2&>(v)); });
   }
 };
 

@@ -26,7 +26,7 @@ class CancelToken {
 };
 
 struct Progress {
-  std::string stage;        ///< kind of the current stage
+  std::string stage;  ///< kind of the current stage
   int stage_index = 0;
   int stage_count = 0;
   std::int64_t step = 0;         ///< steps of the run so far
@@ -42,8 +42,8 @@ struct Progress {
 
 /// What the engine decided before the first step.
 struct RunInfo {
-  double t_c = 0;       ///< estimated contact time of the lightest pair
-  double dt = 0;        ///< time step in use
+  double t_c = 0;  ///< estimated contact time of the lightest pair
+  double dt = 0;   ///< time step in use
   double dt_over_t_c = 0;
   std::int64_t disc_count = 0;  ///< all discs, wall discs included
   std::int64_t free_disc_count = 0;
@@ -93,8 +93,8 @@ struct RunResult {
 };
 
 struct EngineOptions {
-  int threads = 1;                     ///< threads for the force and integration loops
-  double progress_interval_s = 0.5;    ///< wall seconds between progress callbacks
+  int threads = 1;                   ///< threads for the force and integration loops
+  double progress_interval_s = 0.5;  ///< wall seconds between progress callbacks
   bool checkpoint_on_cancel = true;
 };
 

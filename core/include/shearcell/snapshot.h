@@ -30,17 +30,19 @@ struct ContactForce {
 
 /// The cell and its walls.
 struct CellState {
-  double lx = 0, ly = 0;      ///< periodic lengths (ly: cell height; walls: unused, 0)
-  double ly_velocity = 0;     ///< barostat: dL_y/dt
-  double le_offset = 0;       ///< Lees-Edwards image offset, wrapped into [0, L_x)
-  double shear_rate = 0;      ///< current imposed gamma_dot (0 outside shear)
+  double lx = 0, ly = 0;                ///< periodic lengths (ly: cell height; walls: unused, 0)
+  double lx_velocity = 0;               ///< barostat (isotropic compression): dL_x/dt
+  double ly_velocity = 0;               ///< barostat: dL_y/dt
+  double stress_xx = 0, stress_yy = 0;  ///< total stress of the last pass (barostat force)
+  double le_offset = 0;                 ///< Lees-Edwards image offset, wrapped into [0, L_x)
+  double shear_rate = 0;                ///< current imposed gamma_dot (0 outside shear)
   // walls
-  double bottom_y = 0;        ///< centre line of the bottom wall discs
-  double top_y = 0;           ///< centre line of the top wall discs
-  double top_vy = 0;          ///< vertical velocity of the top wall
-  double top_x = 0;           ///< horizontal displacement of the top wall since the start
-  double top_vx = 0;          ///< horizontal velocity of the top wall
-  double top_mass = 0;        ///< M_w
+  double bottom_y = 0;              ///< centre line of the bottom wall discs
+  double top_y = 0;                 ///< centre line of the top wall discs
+  double top_vy = 0;                ///< vertical velocity of the top wall
+  double top_x = 0;                 ///< horizontal displacement of the top wall since the start
+  double top_vx = 0;                ///< horizontal velocity of the top wall
+  double top_mass = 0;              ///< M_w
   double wall_fx = 0, wall_fy = 0;  ///< contact force of the grains on the top wall (last pass)
   double bottom_fx = 0, bottom_fy = 0;
 };
@@ -51,15 +53,15 @@ struct RunCursor {
   double time = 0;
   double strain = 0;  ///< accumulated shear strain of the run
   int stage_index = 0;
-  std::int64_t stage_step = 0;    ///< steps into the current stage
+  std::int64_t stage_step = 0;  ///< steps into the current stage
   double stage_time = 0;
   double stage_strain = 0;
   std::int64_t observables_written = 0;  ///< records emitted so far
   std::int64_t frames_written = 0;       ///< frames emitted so far
-  double next_observables = 0;  ///< next output point, in the interval's unit
+  double next_observables = 0;           ///< next output point, in the interval's unit
   double next_frame = 0;
   double next_checkpoint = 0;
-  std::int64_t stage_compress_rate_steps = 0;  ///< compress: steps spent shrinking the box
+  std::int32_t compress_phase = 0;  ///< compress: 0 closing at a fixed rate, 1 holding pressure
 };
 
 struct Snapshot {

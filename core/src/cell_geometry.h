@@ -1,0 +1,33 @@
+// Minimum-image geometry of the cell: periodic in x always; in y periodic (with the
+// Lees-Edwards offset) or open (walls). physics.md "Contact geometry".
+#pragma once
+
+#include <cmath>
+
+namespace shearcell {
+
+struct CellGeometry {
+  double lx = 0, ly = 0;
+  bool periodic_y = true;
+  double offset = 0;          ///< Lees-Edwards: x shift of the image above, in [0, lx)
+  double shear_velocity = 0;  ///< gamma_dot * ly: x velocity of the image above
+
+  /// Turns the raw separation r_i - r_j (and relative velocity v_i - v_j) into that of the
+  /// nearest image of j. Springs belong to the pair, so nothing else changes with images.
+  void nearest_image(double& dx, double& dy, double& dvx) const {
+    if (periodic_y) {
+      if (dy > 0.5 * ly) {  // j's image above i is nearer
+        dy -= ly;
+        dx -= offset;
+        dvx -= shear_velocity;
+      } else if (dy < -0.5 * ly) {
+        dy += ly;
+        dx += offset;
+        dvx += shear_velocity;
+      }
+    }
+    dx -= lx * std::nearbyint(dx / lx);
+  }
+};
+
+}  // namespace shearcell

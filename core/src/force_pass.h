@@ -1,0 +1,58 @@
+// One force pass over the listed pairs: normal, tangential and rolling forces, torques and
+// the normal-force sums S_i of the rotation threshold. One templated loop, instantiated per
+// combination of laws and per measurement mode, chosen once per stage (physics.md;
+// architecture.md "Model only what a scene requires").
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cell_geometry.h"
+#include "contact_laws.h"
+#include "neighbor_list.h"
+#include "shearcell/disc_state.h"
+#include "shearcell/scene.h"
+#include "shearcell/snapshot.h"
+
+namespace shearcell {
+
+/// The parameters of every law; a pass reads only those of the laws it was built for.
+struct LawParameters {
+  laws::HertzNormal hertz;
+  laws::LinearNormal linear;
+  laws::Tangential tangential;
+  laws::Rolling rolling;
+  NormalModel normal_model = NormalModel::hertz;
+  bool has_tangential = false, has_rolling = false, has_threshold = false;
+  double mu_c = 0;
+
+  static LawParameters from(const ContactModel& model);
+  bool makes_torque() const { return has_tangential || has_rolling; }
+};
+
+/// What a pass measures besides forces.
+enum class PassMode {
+  forces,  ///< forces only (most steps)
+  virial,  ///< + the contact stress sum (barostat steps)
+  record,  ///< + per-contact forces, fabric, counts (output steps)
+};
+
+/// Sums over the contacts of one pass (all in the units of sum f d, not yet / V).
+struct PassTally {
+  double virial[2][2] = {{0, 0}, {0, 0}};  ///< sum f_alpha d_beta, f on i, d = r_i - r_j
+  double max_overlap_ratio = 0;            ///< max h / R_ij
+  std::int32_t worst_i = -1, worst_j = -1;
+  // record mode only
+  double fabric[2][2] = {{0, 0}, {0, 0}};  ///< sum n n over free-free contacts
+  std::int64_t free_free = 0, free_wall = 0, sliding = 0;
+  std::vector<std::int32_t> contacts_of;  ///< contacts per disc
+  std::vector<ContactForce> forces;
+};
+
+using ForcePassFn = void (*)(DiscState&, NeighborList&, const CellGeometry&, const LawParameters&,
+                             double dt, PassTally&);
+
+/// The instantiation for these laws and this mode.
+ForcePassFn select_force_pass(const LawParameters& laws, PassMode mode);
+
+}  // namespace shearcell

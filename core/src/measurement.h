@@ -1,0 +1,34 @@
+// Observables of one output step (physics.md "Observables"), from a recording force pass.
+#pragma once
+
+#include "force_pass.h"
+#include "shearcell/disc_state.h"
+#include "shearcell/observables.h"
+#include "shearcell/scene.h"
+#include "shearcell/snapshot.h"
+
+namespace shearcell {
+
+struct MeasureContext {
+  BoundaryType boundary = BoundaryType::periodic;
+  double confining_pressure = 0;  ///< 0 when the scene gives none
+  double density = 1;
+  double mean_diameter = 1;
+  bool has_tangential = false;
+};
+
+/// Area the stress is averaged over: L_x L_z between the wall centre lines for walls,
+/// the cell otherwise.
+double cell_volume(const CellState& cell, BoundaryType boundary);
+
+/// x velocity of the mean streaming profile at height y (subtracted for kinetic terms).
+double streaming_velocity(const CellState& cell, BoundaryType boundary, double y);
+
+ObservableRecord measure_observables(const DiscState& discs, const CellState& cell,
+                                     const PassTally& tally, const MeasureContext& context);
+
+/// Coordination after repeatedly removing free discs with fewer than two contacts.
+double coordination_without_rattlers(const DiscState& discs,
+                                     const std::vector<ContactForce>& contacts);
+
+}  // namespace shearcell

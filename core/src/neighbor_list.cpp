@@ -1,0 +1,167 @@
+#include "neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shearcell {
+
+void PairSprings::resize(std::size_t n) {
+  xi_t.assign(n, 0.0);
+  xi_r.assign(n, 0.0);
+  sliding.assign(n, 0);
+  rolling_sliding.assign(n, 0);
+}
+
+namespace {
+
+int wrap_index(long c, int n) {
+  long m = c % n;
+  return static_cast<int>(m < 0 ? m + n : m);
+}
+
+}  // namespace
+
+void NeighborList::build(const DiscState& discs, const CellGeometry& geom, double skin,
+                         bool keep_springs) {
+  skin_ = skin;
+  ++builds_;
+  const std::size_t n = discs.size();
+  double r_max = 0, y_min = 0, y_max = 0;
+  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, discs.radius[i]);
+  if (n > 0) {
+    auto [lo, hi] = std::minmax_element(discs.y.begin(), discs.y.end());
+    y_min = *lo;
+    y_max = *hi;
+  }
+  const double reach = 2 * r_max + skin;
+  const double height = geom.periodic_y ? geom.ly : (y_max - y_min) + 1e-9;
+  const double y0 = geom.periodic_y ? 0.0 : y_min;
+  const int nx = std::max(1, static_cast<int>(geom.lx / reach));
+  const int ny = std::max(1, static_cast<int>(height / reach));
+  const double wx = geom.lx / nx, wy = height / ny;
+
+  auto cell_x = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor(x / wx)), 0, nx - 1);
+  };
+  auto cell_y = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - y0) / wy)), 0, ny - 1);
+  };
+
+  // Counting sort of discs into cells.
+  const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+  cell_start_.assign(cells + 1, 0);
+  std::vector<std::int32_t> cell_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = cell_y(discs.y[i]) * nx + cell_x(discs.x[i]);
+    cell_of[i] = c;
+    ++cell_start_[static_cast<std::size_t>(c) + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
+          static_cast<std::int32_t>(i);
+  }
+
+  std::vector<std::int32_t> new_first, new_second;
+  new_first.reserve(first_.size() + n);
+  new_second.reserve(first_.size() + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    candidates_.clear();
+    const int cx = cell_x(discs.x[i]);
+    const int cy = cell_y(discs.y[i]);
+    for (int dyc = -1; dyc <= 1; ++dyc) {
+      int row = cy + dyc;
+      int col_begin = cx - 1, col_count = 3;
+      if (row < 0 || row >= ny) {
+        if (!geom.periodic_y) continue;
+        // Across the y boundary the row's images are shifted by the Lees-Edwards offset:
+        // scan four columns around the shifted position.
+        const double shift = (row >= ny ? -geom.offset : geom.offset) / wx;
+        col_begin = static_cast<int>(std::floor(cx - 1 + shift));
+        col_count = geom.offset != 0.0 ? 4 : 3;
+        row = wrap_index(row, ny);
+      }
+      for (int k = 0; k < std::min(col_count, nx); ++k) {
+        const auto c = static_cast<std::size_t>(row * nx + wrap_index(col_begin + k, nx));
+        for (auto s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+          const auto j = cell_items_[static_cast<std::size_t>(s)];
+          if (static_cast<std::size_t>(j) > i) candidates_.push_back(j);
+        }
+      }
+    }
+    std::sort(candidates_.begin(), candidates_.end());
+    candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+    const bool i_wall = discs.kind[i] != DiscKind::free;
+    for (const auto j : candidates_) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (i_wall && discs.kind[ju] != DiscKind::free) continue;
+      double dx = discs.x[i] - discs.x[ju], dy = discs.y[i] - discs.y[ju], dvx = 0;
+      geom.nearest_image(dx, dy, dvx);
+      const double reach_ij = discs.radius[i] + discs.radius[ju] + skin;
+      if (dx * dx + dy * dy < reach_ij * reach_ij) {
+        new_first.push_back(static_cast<std::int32_t>(i));
+        new_second.push_back(j);
+      }
+    }
+  }
+
+  // Carry springs over: both lists are in canonical order, so one merge pass suffices.
+  PairSprings carried;
+  carried.resize(new_first.size());
+  if (keep_springs) {
+    std::size_t old = 0;
+    for (std::size_t k = 0; k < new_first.size(); ++k) {
+      while (old < first_.size() && (first_[old] < new_first[k] ||
+                                     (first_[old] == new_first[k] && second_[old] < new_second[k])))
+        ++old;
+      if (old < first_.size() && first_[old] == new_first[k] && second_[old] == new_second[k]) {
+        carried.xi_t[k] = springs.xi_t[old];
+        carried.xi_r[k] = springs.xi_r[old];
+        carried.sliding[k] = springs.sliding[old];
+        carried.rolling_sliding[k] = springs.rolling_sliding[old];
+      }
+    }
+  }
+  first_ = std::move(new_first);
+  second_ = std::move(new_second);
+  springs = std::move(carried);
+}
+
+bool NeighborList::stale(double max_displacement, double box_motion) const {
+  return 2 * max_displacement + box_motion > skin_;
+}
+
+std::vector<ContactSpring> NeighborList::export_springs() const {
+  std::vector<ContactSpring> out;
+  for (std::size_t k = 0; k < first_.size(); ++k) {
+    if (springs.xi_t[k] == 0 && springs.xi_r[k] == 0 && !springs.sliding[k] &&
+        !springs.rolling_sliding[k])
+      continue;
+    out.push_back({first_[k], second_[k], springs.xi_t[k], springs.xi_r[k], springs.sliding[k],
+                   springs.rolling_sliding[k]});
+  }
+  return out;
+}
+
+void NeighborList::import_springs(const std::vector<ContactSpring>& list) {
+  std::vector<ContactSpring> sorted(list);
+  std::sort(sorted.begin(), sorted.end(), [](const ContactSpring& a, const ContactSpring& b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  });
+  springs.resize(first_.size());
+  std::size_t k = 0;
+  for (const auto& s : sorted) {
+    while (k < first_.size() && (first_[k] < s.i || (first_[k] == s.i && second_[k] < s.j))) ++k;
+    if (k < first_.size() && first_[k] == s.i && second_[k] == s.j) {
+      springs.xi_t[k] = s.xi_t;
+      springs.xi_r[k] = s.xi_r;
+      springs.sliding[k] = s.sliding;
+      springs.rolling_sliding[k] = s.rolling_sliding;
+    }
+  }
+}
+
+}  // namespace shearcell

@@ -1,0 +1,173 @@
+#include "packing_generator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <string>
+
+namespace shearcell {
+
+double draw_radius(const RadiusSpec& spec, RandomStream& random) {
+  const double z = random.uniform();
+  switch (spec.distribution) {
+    case RadiusDistribution::uniform_mass:
+      return spec.min * spec.max / (spec.max - z * (spec.max - spec.min));
+    case RadiusDistribution::uniform_radius:
+      return spec.min + z * (spec.max - spec.min);
+    case RadiusDistribution::monodisperse:
+      return spec.min;
+  }
+  return spec.min;
+}
+
+namespace {
+
+/// Random sequential addition in [x0, x0 + w) x [y0, y0 + h), periodic in x (and in y when
+/// periodic_y), largest discs first so that they find room. Returns false when a disc
+/// finds no room in its attempts.
+bool place_without_overlap(const std::vector<double>& radii, double w, double y0, double h,
+                           bool periodic_y, RandomStream& random, std::vector<double>& px,
+                           std::vector<double>& py, std::size_t& failed) {
+  const std::size_t n = radii.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return radii[a] > radii[b]; });
+  const double r_max = n ? radii[order[0]] : 1.0;
+  const double cell = 2 * r_max;
+  const int nx = std::max(1, static_cast<int>(w / cell));
+  const int ny = std::max(1, static_cast<int>(h / cell));
+  const double cw = w / nx, ch = h / ny;
+  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(nx * ny));
+  px.assign(n, 0);
+  py.assign(n, 0);
+  constexpr int kAttempts = 20000;
+  for (const std::size_t i : order) {
+    const double r = radii[i];
+    bool placed = false;
+    for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
+      const double x = random.uniform() * w;
+      const double y = periodic_y ? y0 + random.uniform() * h
+                                  : y0 + r + random.uniform() * std::max(0.0, h - 2 * r);
+      const int cx = std::min(nx - 1, static_cast<int>(x / cw));
+      const int cy = std::min(ny - 1, static_cast<int>((y - y0) / ch));
+      bool overlaps = false;
+      for (int dy = -1; dy <= 1 && !overlaps; ++dy) {
+        int row = cy + dy;
+        if (row < 0 || row >= ny) {
+          if (!periodic_y) continue;
+          row = (row + ny) % ny;
+        }
+        for (int dx = -1; dx <= 1 && !overlaps; ++dx) {
+          const int col = ((cx + dx) % nx + nx) % nx;
+          for (const std::size_t j : grid[static_cast<std::size_t>(row * nx + col)]) {
+            double ddx = x - px[j], ddy = y - py[j];
+            ddx -= w * std::nearbyint(ddx / w);
+            if (periodic_y) ddy -= h * std::nearbyint(ddy / h);
+            const double reach = r + radii[j];
+            if (ddx * ddx + ddy * ddy < reach * reach) {
+              overlaps = true;
+              break;
+            }
+          }
+        }
+      }
+      if (!overlaps) {
+        px[i] = x;
+        py[i] = y;
+        grid[static_cast<std::size_t>(cy * nx + cx)].push_back(i);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      failed = i;
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
+  GeneratedPacking out;
+  const auto& parts = scene.particles;
+  const auto& boundary = scene.boundary;
+  const double density = parts.density;
+
+  if (parts.listed()) {
+    for (const auto& disc : parts.discs) {
+      const auto i =
+          out.discs.add(disc.position[0], disc.position[1], disc.radius, density, DiscKind::free);
+      out.discs.vx[i] = disc.velocity[0];
+      out.discs.vy[i] = disc.velocity[1];
+      out.discs.omega[i] = disc.angular_velocity;
+    }
+    const Vec2 box = boundary.box.value_or(Vec2{0, 0});
+    out.cell.lx = box[0];
+    out.cell.ly = box[1];
+    return out;
+  }
+
+  std::vector<double> radii(static_cast<std::size_t>(parts.count));
+  for (auto& r : radii) r = draw_radius(parts.radius, random);
+  const double area = std::accumulate(radii.begin(), radii.end(), 0.0, [](double s, double r) {
+    return s + std::numbers::pi * r * r;
+  });
+  const double nu0 = parts.initial_solid_fraction;
+  std::vector<double> px, py;
+  std::size_t failed = 0;
+
+  if (boundary.type == BoundaryType::walls) {
+    const double mean_r = std::accumulate(radii.begin(), radii.end(), 0.0) / double(radii.size());
+    const double rw = boundary.wall_disc_radius.value_or(mean_r);
+    const double lx_target = std::sqrt(area / (kWallsDesignSolidFraction * boundary.aspect_ratio));
+    const int wall_count = std::max(4, static_cast<int>(std::lround(lx_target / (2 * rw))));
+    const double lx = 2 * rw * wall_count;
+    const double gap = area / (nu0 * lx);  // free height between the wall discs' surfaces
+    out.cell.lx = lx;
+    out.cell.bottom_y = 0;
+    out.cell.top_y = gap + 2 * rw;
+    if (!place_without_overlap(radii, lx, rw, gap, false, random, px, py, failed)) {
+      out.failure = Failure{
+          "invalid_scene",
+          "could not place disc " + std::to_string(failed) + " without overlap in the dilute start",
+          std::nullopt, static_cast<std::int64_t>(failed),
+          "lower particles.initial_solid_fraction"};
+      return out;
+    }
+    for (std::size_t i = 0; i < radii.size(); ++i)
+      out.discs.add(px[i], py[i], radii[i], density, DiscKind::free);
+    double top_mass = 0;
+    for (int k = 0; k < wall_count; ++k) {
+      out.discs.add((k + 0.5) * 2 * rw, out.cell.bottom_y, rw, density, DiscKind::bottom_wall);
+    }
+    for (int k = 0; k < wall_count; ++k) {
+      const double x0 = (k + 0.5) * 2 * rw;
+      const auto i = out.discs.add(x0, out.cell.top_y, rw, density, DiscKind::top_wall);
+      out.top_wall_x0.push_back(x0);
+      top_mass += out.discs.mass[i];
+    }
+    out.cell.top_mass = boundary.wall_mass.value_or(top_mass);
+    return out;
+  }
+
+  // periodic and lees_edwards: a dilute periodic cell, L_y = aspect_ratio L_x.
+  const double lx = std::sqrt(area / (nu0 * boundary.aspect_ratio));
+  const double ly = boundary.aspect_ratio * lx;
+  out.cell.lx = lx;
+  out.cell.ly = ly;
+  if (!place_without_overlap(radii, lx, 0, ly, true, random, px, py, failed)) {
+    out.failure = Failure{
+        "invalid_scene",
+        "could not place disc " + std::to_string(failed) + " without overlap in the dilute start",
+        std::nullopt, static_cast<std::int64_t>(failed), "lower particles.initial_solid_fraction"};
+    return out;
+  }
+  for (std::size_t i = 0; i < radii.size(); ++i)
+    out.discs.add(px[i], py[i], radii[i], density, DiscKind::free);
+  return out;
+}
+
+}  // namespace shearcell

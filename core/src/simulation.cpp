@@ -1,0 +1,975 @@
+// The run: Velocity Verlet over the protocol's stages (physics.md "Integration",
+// "Boundaries"), with the step as an explicit pipeline:
+//   half kick -> drift (discs, walls, cell) -> wrap -> neighbour list -> force pass
+//   -> rotation threshold -> half kick -> checks -> outputs.
+#include "shearcell/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <numeric>
+#include <sstream>
+
+#include "cell_geometry.h"
+#include "force_pass.h"
+#include "measurement.h"
+#include "neighbor_list.h"
+#include "packing_generator.h"
+#include "random_stream.h"
+#include "time_step.h"
+
+namespace shearcell {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Compression closes the box (or lowers the top wall) at this strain rate in units of
+/// 1/t_c, slow enough to stay near equilibrium, fast enough to take ~1e4 steps.
+constexpr double kCompressionRatePerContactTime = 1e-3;
+/// How often (in steps) the stop criteria of compress and relax are evaluated.
+constexpr std::int64_t kCriteriaEvery = 50;
+/// Default output interval when the scene gives none.
+constexpr double kDefaultObservablesSteps = 1000;
+
+std::string format_double(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  Scene scene;
+  EngineOptions options;
+  DiscState d;
+  CellState cell;
+  RunCursor cursor;
+  NeighborList list;
+  RandomStream random;
+  RunInfo info;
+  std::optional<Failure> setup_failure;
+  std::vector<double> top_wall_x0;
+  std::vector<std::size_t> top_wall;  ///< rows of the top wall discs
+
+  double dt = 0, t_c = 0, skin = 0;
+  double mean_diameter = 1, free_area = 0;
+  std::int64_t n_free = 0;
+
+  // stage configuration (derived, not state)
+  LawParameters laws;
+  ForcePassFn pass_forces = nullptr, pass_virial = nullptr, pass_record = nullptr;
+  bool torque_active = false, spin_any = false;
+  bool barostat_x = false, barostat_y = false;
+  double shear_target_rate = 0;
+  double wall_speed = 0;
+
+  // bookkeeping of the neighbour list (derived)
+  std::vector<double> disp_x, disp_y;
+  double max_disp2 = 0, box_motion = 0;
+
+  PassTally tally;
+  Clock::time_point started;
+
+  explicit Impl(const Scene& s, EngineOptions o) : scene(s), options(o), random(s.seed) {}
+
+  // ---------------------------------------------------------------- setup
+  double confining() const { return scene.boundary.confining_pressure.value_or(0.0); }
+  bool walls() const { return scene.boundary.type == BoundaryType::walls; }
+  bool periodic_y() const { return !walls(); }
+
+  CellGeometry geometry() const {
+    CellGeometry g;
+    g.lx = cell.lx;
+    g.ly = cell.ly;
+    g.periodic_y = periodic_y();
+    g.offset = scene.boundary.type == BoundaryType::lees_edwards ? cell.le_offset : 0.0;
+    g.shear_velocity =
+        scene.boundary.type == BoundaryType::lees_edwards ? cell.shear_rate * cell.ly : 0.0;
+    return g;
+  }
+
+  void derive_constants() {
+    n_free = 0;
+    free_area = 0;
+    double diam = 0, r_max = 0, r_mean = 0;
+    top_wall.clear();
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.kind[i] == DiscKind::top_wall) top_wall.push_back(i);
+      if (d.kind[i] != DiscKind::free) continue;
+      ++n_free;
+      free_area += std::numbers::pi * d.radius[i] * d.radius[i];
+      diam += 2 * d.radius[i];
+      r_max = std::max(r_max, d.radius[i]);
+    }
+    mean_diameter = n_free ? diam / double(n_free) : 1.0;
+    r_mean = 0.5 * mean_diameter;
+    skin = scene.integration.skin > 0 ? scene.integration.skin : 0.3 * r_mean;
+    disp_x.assign(d.size(), 0);
+    disp_y.assign(d.size(), 0);
+    (void)r_max;
+  }
+
+  bool check_cell() {
+    double r_max = 0;
+    for (double r : d.radius) r_max = std::max(r_max, r);
+    const double need = 2 * (2 * r_max + skin);
+    if (cell.lx < need || (periodic_y() && cell.ly < need)) {
+      setup_failure = Failure{"invalid_scene",
+                              "the cell (" + format_double(cell.lx) + " x " +
+                                  format_double(periodic_y() ? cell.ly : 0) +
+                                  ") is too small for discs of radius " + format_double(r_max) +
+                                  ": each periodic length must be at least " + format_double(need),
+                              std::nullopt, std::nullopt, "enlarge boundary.box or use more discs"};
+      return false;
+    }
+    return true;
+  }
+
+  void finish_setup(bool fresh_start) {
+    derive_constants();
+    if (d.size() == 0 && !setup_failure)
+      setup_failure = Failure{"invalid_scene", "the scene has no discs", std::nullopt, std::nullopt,
+                              "give particles.count or particles.discs"};
+    if (setup_failure || !check_cell()) return;
+    if (fresh_start) {
+      const TimeStepChoice ts = choose_time_step(scene, d);
+      if (ts.failure) {
+        setup_failure = ts.failure;
+        return;
+      }
+      dt = ts.dt;
+      t_c = ts.t_c;
+      cursor.next_observables = 0;
+      cursor.next_frame = 0;
+      cursor.next_checkpoint = 0;
+    }
+    info.t_c = t_c;
+    info.dt = dt;
+    info.dt_over_t_c = t_c > 0 ? dt / t_c : 0;
+    info.disc_count = static_cast<std::int64_t>(d.size());
+    info.free_disc_count = n_free;
+    list.build(d, geometry(), skin, false);
+  }
+
+  void start_fresh() {
+    GeneratedPacking packing = generate_packing(scene, random);
+    if (packing.failure) {
+      setup_failure = packing.failure;
+      return;
+    }
+    d = std::move(packing.discs);
+    cell = packing.cell;
+    top_wall_x0 = std::move(packing.top_wall_x0);
+    finish_setup(true);
+    if (setup_failure) return;
+    configure_stage();
+    initial_force_pass();
+  }
+
+  void start_from_packing(const Snapshot& packing, bool fresh_springs) {
+    d = packing.discs;
+    cell = packing.cell;
+    capture_top_wall_reference();
+    finish_setup(true);
+    if (setup_failure) return;
+    if (!fresh_springs) list.import_springs(packing.springs);
+    configure_stage();
+    initial_force_pass();
+  }
+
+  void resume_from(const Snapshot& s) {
+    d = s.discs;
+    cell = s.cell;
+    cursor = s.cursor;
+    dt = s.dt;
+    t_c = s.t_c;
+    random.restore(s.rng_state);
+    capture_top_wall_reference();
+    finish_setup(false);
+    if (setup_failure) return;
+    list.import_springs(s.springs);
+    configure_stage();  // forces, torques and blocked flags come from the snapshot
+  }
+
+  /// Wall disc x positions follow top_x; recover their reference from the current state.
+  void capture_top_wall_reference() {
+    top_wall_x0.clear();
+    for (std::size_t i = 0; i < d.size(); ++i)
+      if (d.kind[i] == DiscKind::top_wall) top_wall_x0.push_back(d.x[i] - cell.top_x);
+  }
+
+  void initial_force_pass() {
+    pass_virial(d, list, geometry(), laws, dt, tally);
+    apply_threshold();
+    update_cell_forces();
+  }
+
+  // ---------------------------------------------------------------- stages
+  const Stage* stage() const {
+    return cursor.stage_index < static_cast<int>(scene.protocol.size())
+               ? &scene.protocol[static_cast<std::size_t>(cursor.stage_index)]
+               : nullptr;
+  }
+
+  double stage_shear_rate(const Stage& st) const {
+    if (st.shear_rate) return *st.shear_rate;
+    if (st.inertial_number && confining() > 0)
+      return *st.inertial_number * std::sqrt(confining() / scene.particles.density) / mean_diameter;
+    return 0;
+  }
+
+  /// Derived settings of the current stage (idempotent: also used after a resume).
+  void configure_stage() {
+    const Stage* st = stage();
+    const ContactModel& model = st && st->contact ? *st->contact : scene.contact;
+    laws = LawParameters::from(model);
+    pass_forces = select_force_pass(laws, PassMode::forces);
+    pass_virial = select_force_pass(laws, PassMode::virial);
+    pass_record = select_force_pass(laws, PassMode::record);
+    torque_active = laws.makes_torque();
+    spin_any = torque_active ||
+               std::any_of(d.omega.begin(), d.omega.end(), [](double w) { return w != 0; });
+    info.contact_laws =
+        std::string(to_string(laws.normal_model)) + (laws.has_tangential ? "+tangential" : "") +
+        (laws.has_rolling ? "+rolling" : "") + (laws.has_threshold ? "+threshold" : "");
+    const bool pressure = confining() > 0 && !walls();
+    const StageKind kind = st ? st->kind : StageKind::run;
+    barostat_x = pressure && kind == StageKind::compress && cursor.compress_phase == 1;
+    barostat_y = pressure && (kind == StageKind::shear || kind == StageKind::relax ||
+                              (kind == StageKind::compress && cursor.compress_phase == 1));
+    shear_target_rate = st && kind == StageKind::shear ? stage_shear_rate(*st) : 0.0;
+  }
+
+  /// One-time changes when a stage begins (not repeated on resume).
+  void enter_stage() {
+    const Stage* st = stage();
+    cursor.stage_step = 0;
+    cursor.stage_time = 0;
+    cursor.stage_strain = 0;
+    cursor.compress_phase = 0;
+    configure_stage();
+    // Impose the new streaming profile on top of what the discs already have, so a shear
+    // starts near its steady flow instead of from a shock at the boundary.
+    const double old_rate = cell.shear_rate;
+    const double new_rate = st && st->kind == StageKind::shear ? shear_target_rate : 0.0;
+    if (st && st->kind == StageKind::shear) {
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        if (d.kind[i] != DiscKind::free) continue;
+        const double y_rel = walls() ? d.y[i] - cell.bottom_y - 0.5 * (cell.top_y - cell.bottom_y)
+                                     : d.y[i] - 0.5 * cell.ly;
+        d.vx[i] += (new_rate - old_rate) * y_rel;
+      }
+    }
+    cell.shear_rate = new_rate;
+    if (walls()) {
+      const double gap = cell.top_y - cell.bottom_y;
+      // The bottom wall is fixed; the profile above is relative to the middle, so shift
+      // the grains by half the wall speed to match v = V (y - y_bottom) / L_z.
+      if (st && st->kind == StageKind::shear) {
+        for (std::size_t i = 0; i < d.size(); ++i)
+          if (d.kind[i] == DiscKind::free) d.vx[i] += 0.5 * (new_rate - old_rate) * gap;
+      }
+      cell.top_vx = new_rate * gap;
+      for (std::size_t i : top_wall) d.vx[i] = cell.top_vx;
+    }
+  }
+
+  bool stage_done(const Stage& st) {
+    switch (st.kind) {
+      case StageKind::shear:
+        if (st.strain) return cursor.stage_strain >= *st.strain * (1 - 1e-12);
+        return st.steps && cursor.stage_step >= *st.steps;
+      case StageKind::run:
+        if (st.steps) return cursor.stage_step >= *st.steps;
+        return st.time && cursor.stage_time >= *st.time * (1 - 1e-12);
+      case StageKind::relax:
+        if (st.steps && cursor.stage_step >= *st.steps) return true;
+        return criteria_hold(st);
+      case StageKind::compress:
+        return target_reached(st) && criteria_hold(st);
+    }
+    return true;
+  }
+
+  bool target_reached(const Stage& st) const {
+    if (st.solid_fraction) return current_solid_fraction() >= *st.solid_fraction * (1 - 1e-9);
+    if (scene.boundary.solid_fraction)
+      return current_solid_fraction() >= *scene.boundary.solid_fraction * (1 - 1e-9);
+    return cursor.compress_phase == 1;
+  }
+
+  bool criteria_hold(const Stage& st) {
+    if (cursor.stage_step % kCriteriaEvery != 0) return false;
+    const auto& u = st.until;
+    if (!u.kinetic_energy_per_disc && !u.pressure_tolerance) return st.kind == StageKind::compress;
+    if (u.kinetic_energy_per_disc && kinetic_energy_per_disc() > *u.kinetic_energy_per_disc)
+      return false;
+    if (u.pressure_tolerance && confining() > 0 &&
+        std::abs(held_pressure() - confining()) > *u.pressure_tolerance * confining())
+      return false;
+    return true;
+  }
+
+  double current_solid_fraction() const {
+    return free_area / cell_volume(cell, scene.boundary.type);
+  }
+
+  double held_pressure() const {
+    return walls() ? cell.wall_fy / cell.lx : 0.5 * (cell.stress_xx + cell.stress_yy);
+  }
+
+  double kinetic_energy_per_disc() const {
+    double e = 0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      const double ux = d.vx[i] - streaming_velocity(cell, scene.boundary.type, d.y[i]);
+      e += 0.5 * d.mass[i] * (ux * ux + d.vy[i] * d.vy[i]) +
+           0.5 * d.inertia[i] * d.omega[i] * d.omega[i];
+    }
+    return n_free ? e / double(n_free) : 0.0;
+  }
+
+  // ---------------------------------------------------------------- the step
+  double barostat_mass() const {
+    if (scene.boundary.barostat.mass) return *scene.boundary.barostat.mass;
+    // One row of discs: the cell then responds on the time scale of the grains.
+    return scene.particles.density * std::numbers::pi * 0.25 * mean_diameter * mean_diameter *
+           cell.lx / mean_diameter;
+  }
+  double barostat_damping() const {
+    if (scene.boundary.barostat.damping) return *scene.boundary.barostat.damping;
+    return barostat_mass() / (20 * (t_c > 0 ? t_c : dt * 50));
+  }
+
+  /// Compress phase 0: shrink towards the target at a fixed strain rate.
+  void compress_at_rate(const Stage& st) {
+    const double rate = kCompressionRatePerContactTime / (t_c > 0 ? t_c : 50 * dt);
+    const double factor = std::exp(-rate * dt);
+    if (walls()) {
+      // Lower the top wall at a fixed speed until the grains carry the confining load.
+      const double gap = cell.top_y - cell.bottom_y;
+      cell.top_vy = -(1 - factor) * gap / dt;
+      return;
+    }
+    double target_area = 0;
+    if (st.solid_fraction)
+      target_area = free_area / *st.solid_fraction;
+    else if (scene.boundary.solid_fraction)
+      target_area = free_area / *scene.boundary.solid_fraction;
+    const double area = cell.lx * cell.ly;
+    double f = factor;
+    if (target_area > 0) f = std::max(f, std::sqrt(target_area / area));
+    if (f >= 1) return;
+    const double old_lx = cell.lx, old_ly = cell.ly;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      d.x[i] *= f;
+      d.y[i] *= f;
+    }
+    cell.lx *= f;
+    cell.ly *= f;
+    cell.le_offset *= f;
+    box_motion += (old_lx - cell.lx) + (old_ly - cell.ly);
+  }
+
+  void scale_box(double new_lx, double new_ly) {
+    const double sx = new_lx / cell.lx, sy = new_ly / cell.ly;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      d.x[i] *= sx;
+      d.y[i] *= sy;
+    }
+    box_motion += std::abs(new_lx - cell.lx) + std::abs(new_ly - cell.ly);
+    cell.le_offset *= sx;
+    cell.lx = new_lx;
+    cell.ly = new_ly;
+  }
+
+  void barostat_kick(double half) {
+    const double m = barostat_mass(), g = barostat_damping();
+    if (barostat_x)
+      cell.lx_velocity +=
+          half * (cell.ly * (cell.stress_xx - confining()) - g * cell.lx_velocity) / m;
+    if (barostat_y)
+      cell.ly_velocity +=
+          half * (cell.lx * (cell.stress_yy - confining()) - g * cell.ly_velocity) / m;
+  }
+
+  void top_wall_kick(double half) {
+    if (!walls() || (cursor.compress_phase == 0 && stage() && stage()->kind == StageKind::compress))
+      return;
+    cell.top_vy += half * (cell.wall_fy - confining() * cell.lx) / cell.top_mass;
+  }
+
+  void move_walls() {
+    if (!walls()) return;
+    cell.top_y += cell.top_vy * dt;
+    cell.top_x += cell.top_vx * dt;
+    for (std::size_t k = 0; k < top_wall.size(); ++k) {
+      const std::size_t i = top_wall[k];
+      double x = top_wall_x0[k] + cell.top_x;
+      x -= cell.lx * std::floor(x / cell.lx);
+      disp_x[i] += cell.top_vx * dt;
+      disp_y[i] += cell.top_vy * dt;
+      max_disp2 = std::max(max_disp2, disp_x[i] * disp_x[i] + disp_y[i] * disp_y[i]);
+      d.x[i] = x;
+      d.y[i] = cell.top_y;
+      d.vx[i] = cell.top_vx;
+      d.vy[i] = cell.top_vy;
+    }
+  }
+
+  void wrap_discs() {
+    const bool le = scene.boundary.type == BoundaryType::lees_edwards;
+    const double lx = cell.lx, ly = cell.ly;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      if (periodic_y()) {
+        if (d.y[i] >= ly) {
+          d.y[i] -= ly;
+          if (le) {
+            d.x[i] -= cell.le_offset;
+            d.vx[i] -= cell.shear_rate * ly;
+          }
+        } else if (d.y[i] < 0) {
+          d.y[i] += ly;
+          if (le) {
+            d.x[i] += cell.le_offset;
+            d.vx[i] += cell.shear_rate * ly;
+          }
+        }
+      }
+      if (d.x[i] >= lx || d.x[i] < 0) d.x[i] -= lx * std::floor(d.x[i] / lx);
+    }
+  }
+
+  void apply_threshold() {
+    d.contact_torque = d.torque;
+    if (!laws.has_threshold) return;
+    const double mu_c = laws.mu_c;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      const bool block = std::abs(d.torque[i]) < mu_c * d.radius[i] * d.normal_sum[i];
+      d.blocked[i] = block;
+      if (block) {
+        d.torque[i] = 0;
+        d.omega[i] = 0;
+      }
+    }
+  }
+
+  void update_cell_forces() {
+    if (walls()) {
+      double fx = 0, fy = 0, bx = 0, by = 0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        if (d.kind[i] == DiscKind::top_wall) {
+          fx += d.fx[i];
+          fy += d.fy[i];
+        } else if (d.kind[i] == DiscKind::bottom_wall) {
+          bx += d.fx[i];
+          by += d.fy[i];
+        }
+      }
+      cell.wall_fx = fx;
+      cell.wall_fy = fy;
+      cell.bottom_fx = bx;
+      cell.bottom_fy = by;
+    }
+  }
+
+  /// Total stress xx, yy of the last pass, for the barostat and the pressure criteria.
+  void update_cell_stress() {
+    double kxx = 0, kyy = 0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      const double ux = d.vx[i] - streaming_velocity(cell, scene.boundary.type, d.y[i]);
+      kxx += d.mass[i] * ux * ux;
+      kyy += d.mass[i] * d.vy[i] * d.vy[i];
+    }
+    const double v = cell_volume(cell, scene.boundary.type);
+    cell.stress_xx = (tally.virial[0][0] + kxx) / v;
+    cell.stress_yy = (tally.virial[1][1] + kyy) / v;
+  }
+
+  /// Advances one step; returns a failure when the state went bad.
+  std::optional<Failure> step(bool record) {
+    const Stage* st = stage();
+    const double half = 0.5 * dt;
+    const std::size_t n = d.size();
+    double* x = d.x.data();
+    double* y = d.y.data();
+    double* vx = d.vx.data();
+    double* vy = d.vy.data();
+    double* w = d.omega.data();
+    double* th = d.angle.data();
+    const double* fx = d.fx.data();
+    const double* fy = d.fy.data();
+    const double* tq = d.torque.data();
+    const double* im = d.inv_mass.data();
+    const double* ij = d.inv_inertia.data();
+
+    // 1. half kick and drift of the free discs
+    for (std::size_t i = 0; i < n; ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      vx[i] += fx[i] * im[i] * half;
+      vy[i] += fy[i] * im[i] * half;
+      const double ddx = vx[i] * dt, ddy = vy[i] * dt;
+      x[i] += ddx;
+      y[i] += ddy;
+      disp_x[i] += ddx;
+      disp_y[i] += ddy;
+      max_disp2 = std::max(max_disp2, disp_x[i] * disp_x[i] + disp_y[i] * disp_y[i]);
+    }
+    if (torque_active)
+      for (std::size_t i = 0; i < n; ++i) w[i] += tq[i] * ij[i] * half;
+    if (spin_any)
+      for (std::size_t i = 0; i < n; ++i) th[i] += w[i] * dt;
+
+    // 2. walls and cell
+    const bool compressing = st && st->kind == StageKind::compress && cursor.compress_phase == 0;
+    if (compressing) compress_at_rate(*st);
+    top_wall_kick(half);
+    move_walls();
+    if (scene.boundary.type == BoundaryType::lees_edwards && cell.shear_rate != 0) {
+      const double shift = cell.shear_rate * cell.ly * dt;
+      cell.le_offset += shift;
+      cell.le_offset -= cell.lx * std::floor(cell.le_offset / cell.lx);
+      box_motion += std::abs(shift);
+    }
+    if (barostat_x || barostat_y) {
+      barostat_kick(half);
+      scale_box(cell.lx + cell.lx_velocity * dt * barostat_x,
+                cell.ly + cell.ly_velocity * dt * barostat_y);
+    }
+    wrap_discs();
+
+    // 3. neighbour list
+    if (list.stale(std::sqrt(max_disp2), box_motion)) {
+      list.build(d, geometry(), skin, true);
+      std::fill(disp_x.begin(), disp_x.end(), 0.0);
+      std::fill(disp_y.begin(), disp_y.end(), 0.0);
+      max_disp2 = 0;
+      box_motion = 0;
+    }
+
+    // 4. forces, threshold
+    const bool need_virial =
+        barostat_x || barostat_y || compressing || record || (st && st->until.pressure_tolerance);
+    (record        ? pass_record
+     : need_virial ? pass_virial
+                   : pass_forces)(d, list, geometry(), laws, dt, tally);
+    apply_threshold();
+    update_cell_forces();
+
+    // 5. second half kick
+    double check = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      vx[i] += fx[i] * im[i] * half;
+      vy[i] += fy[i] * im[i] * half;
+      check += vx[i] + vy[i];
+    }
+    if (torque_active)
+      for (std::size_t i = 0; i < n; ++i) w[i] += tq[i] * ij[i] * half;
+    if (need_virial) update_cell_stress();
+    if (barostat_x || barostat_y) barostat_kick(half);
+    top_wall_kick(half);
+    if (walls())
+      for (std::size_t i : top_wall) d.vy[i] = cell.top_vy;
+
+    // 6. checks, where they cost nothing
+    if (!std::isfinite(check) || !std::isfinite(cell.top_y) || !std::isfinite(cell.ly))
+      return instability_nonfinite();
+    if (tally.max_overlap_ratio > scene.integration.max_overlap) return instability_overlap();
+    if (compressing && compress_target_met(*st)) {
+      cursor.compress_phase = 1;
+      configure_stage();
+    }
+    return std::nullopt;
+  }
+
+  bool compress_target_met(const Stage& st) const {
+    if (st.solid_fraction || scene.boundary.solid_fraction) return target_reached(st);
+    if (walls()) return cell.wall_fy / cell.lx >= confining();
+    return 0.5 * (cell.stress_xx + cell.stress_yy) >= confining();
+  }
+
+  std::string time_step_hint() const {
+    return "the time step may be too large for the stiffness (dt/t_c = " +
+           format_double(info.dt_over_t_c) +
+           "): lower integration.dt_fraction or integration.dt, or soften contact.normal";
+  }
+
+  Failure instability_overlap() const {
+    Failure f;
+    f.kind = "numerical_instability";
+    f.step = cursor.step + 1;
+    f.disc = tally.worst_i;
+    f.message =
+        "overlap h/R_ij = " + format_double(tally.max_overlap_ratio) + " between discs " +
+        std::to_string(tally.worst_i) + " and " + std::to_string(tally.worst_j) +
+        " exceeds integration.max_overlap = " + format_double(scene.integration.max_overlap);
+    f.hint = time_step_hint();
+    return f;
+  }
+
+  Failure instability_nonfinite() const {
+    Failure f;
+    f.kind = "numerical_instability";
+    f.step = cursor.step + 1;
+    for (std::size_t i = 0; i < d.size(); ++i)
+      if (!std::isfinite(d.vx[i] + d.vy[i] + d.x[i] + d.y[i])) {
+        f.disc = static_cast<std::int64_t>(i);
+        break;
+      }
+    f.message = "the state became non-finite (NaN or infinity)";
+    f.hint = time_step_hint();
+    return f;
+  }
+
+  // ---------------------------------------------------------------- outputs
+  double clock(IntervalUnit unit, double wall_seconds) const {
+    switch (unit) {
+      case IntervalUnit::steps:
+        return double(cursor.step);
+      case IntervalUnit::strain:
+        return cursor.strain;
+      case IntervalUnit::time:
+        return cursor.time;
+      case IntervalUnit::seconds:
+        return wall_seconds;
+    }
+    return 0;
+  }
+
+  Interval observables_interval() const {
+    return scene.output.observables_every.value_or(
+        Interval{IntervalUnit::steps, kDefaultObservablesSteps});
+  }
+
+  /// Is an output due once the next step has been taken? (decides the pass mode)
+  bool due_after_step(const std::optional<Interval>& interval, double next) const {
+    if (!interval) return false;
+    double c = 0;
+    const Stage* st = stage();
+    switch (interval->unit) {
+      case IntervalUnit::steps:
+        c = double(cursor.step + 1);
+        break;
+      case IntervalUnit::strain:
+        c = cursor.strain + step_strain(st);
+        break;
+      case IntervalUnit::time:
+        c = cursor.time + dt;
+        break;
+      case IntervalUnit::seconds:
+        return false;
+    }
+    return c >= next * (1 - 1e-12);
+  }
+
+  double step_strain(const Stage* st) const {
+    if (!st || st->kind != StageKind::shear) return 0;
+    if (walls()) {
+      const double gap = cell.top_y - cell.bottom_y;
+      return gap > 0 ? cell.top_vx * dt / gap : 0;
+    }
+    return cell.shear_rate * dt;
+  }
+
+  static void advance_next(double& next, const Interval& interval, double clock_now) {
+    while (next <= clock_now * (1 + 1e-12) + 1e-300) next += interval.value;
+  }
+
+  MeasureContext measure_context() const {
+    return {scene.boundary.type, confining(), scene.particles.density, mean_diameter,
+            laws.has_tangential};
+  }
+
+  ObservableRecord make_record() const {
+    ObservableRecord r = measure_observables(d, cell, tally, measure_context());
+    r.step = cursor.step;
+    r.time = cursor.time;
+    r.strain = cursor.strain;
+    const Stage* st = stage();
+    r.stage = st ? to_string(st->kind) : "end";
+    r.stage_index = cursor.stage_index;
+    return r;
+  }
+
+  void emit_observables(RunObserver& obs) {
+    const ObservableRecord r = make_record();
+    obs.on_observables(r);
+    const Stage* st = stage();
+    if (st && st->kind == StageKind::shear) obs.on_contact_forces(r, tally.forces);
+    ++cursor.observables_written;
+  }
+
+  void emit_frame(RunObserver& obs) {
+    Frame f{cursor.frames_written,
+            cursor.step,
+            cursor.time,
+            d,
+            cell,
+            scene.output.fields.contacts ? &tally.forces : nullptr};
+    obs.on_frame(f);
+    ++cursor.frames_written;
+  }
+
+  /// Makes the tally describe the current state (for outputs outside the schedule).
+  void refresh_tally() {
+    NeighborList copy = list;  // the pass advances springs: measure on a copy
+    DiscState scratch = d;
+    pass_record(scratch, copy, geometry(), laws, dt, tally);
+  }
+
+  void outputs(RunObserver& obs, bool recorded, double wall_s) {
+    const Interval oi = observables_interval();
+    if (recorded && clock(oi.unit, wall_s) >= cursor.next_observables * (1 - 1e-12)) {
+      emit_observables(obs);
+      advance_next(cursor.next_observables, oi, clock(oi.unit, wall_s));
+    }
+    const auto& fi = scene.output.frames_every;
+    if (fi && recorded && clock(fi->unit, wall_s) >= cursor.next_frame * (1 - 1e-12)) {
+      emit_frame(obs);
+      advance_next(cursor.next_frame, *fi, clock(fi->unit, wall_s));
+    }
+    const auto& ci = scene.output.checkpoint_every;
+    if (ci && clock(ci->unit, wall_s) >= cursor.next_checkpoint) {
+      advance_next(cursor.next_checkpoint, *ci, clock(ci->unit, wall_s));
+      obs.on_checkpoint(snapshot());
+    }
+  }
+
+  // ---------------------------------------------------------------- progress
+  std::int64_t estimated_stage_steps(const Stage& st) const {
+    const double rate = std::abs(stage_shear_rate(st));
+    switch (st.kind) {
+      case StageKind::shear:
+        if (st.steps) return *st.steps;
+        return rate > 0 && st.strain ? std::int64_t(*st.strain / (rate * dt)) : 0;
+      case StageKind::run:
+        if (st.steps) return *st.steps;
+        return st.time ? std::int64_t(*st.time / dt) : 0;
+      case StageKind::relax:
+        return st.steps.value_or(10000);
+      case StageKind::compress: {
+        const double r = kCompressionRatePerContactTime / (t_c > 0 ? t_c : 50 * dt);
+        const double target =
+            st.solid_fraction.value_or(scene.boundary.solid_fraction.value_or(0.84));
+        const double now = std::max(1e-6, current_solid_fraction());
+        const double strain = std::max(0.0, 0.5 * std::log(target / now));
+        return std::int64_t(strain / (r * dt)) + 5000;
+      }
+    }
+    return 0;
+  }
+
+  Progress progress(double wall_s, double rate) const {
+    Progress p;
+    const Stage* st = stage();
+    p.stage = st ? to_string(st->kind) : "end";
+    p.stage_index = cursor.stage_index;
+    p.stage_count = static_cast<int>(scene.protocol.size());
+    p.step = cursor.step;
+    std::int64_t total = cursor.step;
+    for (std::size_t k = static_cast<std::size_t>(std::max(0, cursor.stage_index));
+         k < scene.protocol.size(); ++k) {
+      const auto est = estimated_stage_steps(scene.protocol[k]);
+      total += static_cast<int>(k) == cursor.stage_index
+                   ? std::max<std::int64_t>(0, est - cursor.stage_step)
+                   : est;
+    }
+    p.total_steps = total;
+    p.strain = cursor.strain;
+    double target = 0;
+    for (const auto& s : scene.protocol)
+      if (s.kind == StageKind::shear && s.strain) target += *s.strain;
+    p.target_strain = target;
+    p.fraction = total > 0 ? std::min(1.0, double(cursor.step) / double(total)) : 0.0;
+    p.sim_time = cursor.time;
+    p.wall_elapsed_s = wall_s;
+    p.steps_per_second = rate;
+    p.eta_s = rate > 0 ? double(total - cursor.step) / rate : -1;
+    return p;
+  }
+
+  // ---------------------------------------------------------------- run
+  RunResult run(RunObserver& obs, const CancelToken& cancel) {
+    RunResult result;
+    result.info = info;
+    if (setup_failure) {
+      result.status = RunStatus::failed;
+      result.failure = setup_failure;
+      result.cursor = cursor;
+      return result;
+    }
+    started = Clock::now();
+    obs.on_start(info);
+    auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
+    const bool fresh = cursor.step == 0 && cursor.observables_written == 0;
+    if (fresh) {
+      enter_stage();
+      refresh_tally();
+      outputs(obs, true, 0.0);
+    }
+    double last_progress = -1e9;
+    std::int64_t steps_at_last = cursor.step;
+    double rate = 0;
+    obs.on_progress(progress(0, 0));
+
+    while (const Stage* st = stage()) {
+      while (!stage_done(*st)) {
+        if (cancel.requested()) {
+          if (options.checkpoint_on_cancel) obs.on_checkpoint(snapshot());
+          result.status = RunStatus::cancelled;
+          result.cursor = cursor;
+          return result;
+        }
+        const Interval oi = observables_interval();
+        const bool record = due_after_step(oi, cursor.next_observables) ||
+                            due_after_step(scene.output.frames_every, cursor.next_frame);
+        const double strain_step = step_strain(st);
+        if (auto failure = step(record)) {
+          result.status = RunStatus::failed;
+          result.failure = failure;
+          result.cursor = cursor;
+          return result;
+        }
+        ++cursor.step;
+        ++cursor.stage_step;
+        cursor.time += dt;
+        cursor.stage_time += dt;
+        cursor.strain += strain_step;
+        cursor.stage_strain += strain_step;
+        if (record || scene.output.checkpoint_every) outputs(obs, record, seconds());
+        if ((cursor.step & 63) == 0) {
+          const double now = seconds();
+          if (now - last_progress >= options.progress_interval_s) {
+            if (last_progress > 0)
+              rate = double(cursor.step - steps_at_last) / (now - last_progress);
+            else if (now > 0)
+              rate = double(cursor.step) / now;
+            last_progress = now;
+            steps_at_last = cursor.step;
+            obs.on_progress(progress(now, rate));
+          }
+        }
+      }
+      // Every stage ends with a record, so its final state is always on file.
+      refresh_tally();
+      emit_observables(obs);
+      ++cursor.stage_index;
+      if (stage()) enter_stage();
+    }
+    obs.on_progress(progress(seconds(), rate));
+    obs.on_checkpoint(snapshot());
+    result.status = RunStatus::succeeded;
+    result.cursor = cursor;
+    return result;
+  }
+
+  Snapshot snapshot() const {
+    Snapshot s;
+    s.discs = d;
+    s.springs = list.export_springs();
+    s.cell = cell;
+    s.cursor = cursor;
+    s.dt = dt;
+    s.t_c = t_c;
+    s.rng_state = random.state();
+    return s;
+  }
+
+  std::uint64_t hash() const {
+    std::uint64_t h = 1469598103934665603ull;
+    auto bytes = [&](const void* p, std::size_t len) {
+      const auto* c = static_cast<const unsigned char*>(p);
+      for (std::size_t k = 0; k < len; ++k) {
+        h ^= c[k];
+        h *= 1099511628211ull;
+      }
+    };
+    for (const auto* v : {&d.x, &d.y, &d.vx, &d.vy, &d.angle, &d.omega, &d.fx, &d.fy, &d.torque})
+      bytes(v->data(), v->size() * sizeof(double));
+    bytes(d.blocked.data(), d.blocked.size());
+    for (const auto& s : list.export_springs()) {
+      bytes(&s.i, sizeof s.i);
+      bytes(&s.j, sizeof s.j);
+      bytes(&s.xi_t, sizeof s.xi_t);
+      bytes(&s.xi_r, sizeof s.xi_r);
+      bytes(&s.sliding, 1);
+      bytes(&s.rolling_sliding, 1);
+    }
+    const double cell_values[] = {cell.lx,        cell.ly,    cell.ly_velocity, cell.lx_velocity,
+                                  cell.le_offset, cell.top_y, cell.top_vy,      cell.top_x};
+    bytes(cell_values, sizeof cell_values);
+    bytes(&cursor.step, sizeof cursor.step);
+    return h;
+  }
+};
+
+Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Simulation::Simulation(const Scene& scene, EngineOptions options)
+    : impl_(std::make_unique<Impl>(scene, options)) {
+  impl_->start_fresh();
+}
+
+Simulation::Simulation(const Scene& scene, const Snapshot& packing, bool fresh_springs,
+                       EngineOptions options)
+    : impl_(std::make_unique<Impl>(scene, options)) {
+  impl_->start_from_packing(packing, fresh_springs);
+}
+
+std::unique_ptr<Simulation> Simulation::resume(const Scene& scene, const Snapshot& checkpoint,
+                                               EngineOptions options) {
+  auto impl = std::make_unique<Impl>(scene, options);
+  impl->resume_from(checkpoint);
+  return std::unique_ptr<Simulation>(new Simulation(std::move(impl)));
+}
+
+Simulation::~Simulation() = default;
+
+const std::optional<Failure>& Simulation::setup_failure() const {
+  return impl_->setup_failure;
+}
+const RunInfo& Simulation::info() const {
+  return impl_->info;
+}
+RunResult Simulation::run(RunObserver& observer, const CancelToken& cancel) {
+  return impl_->run(observer, cancel);
+}
+const DiscState& Simulation::discs() const {
+  return impl_->d;
+}
+const CellState& Simulation::cell() const {
+  return impl_->cell;
+}
+const RunCursor& Simulation::cursor() const {
+  return impl_->cursor;
+}
+Snapshot Simulation::snapshot() const {
+  return impl_->snapshot();
+}
+ObservableRecord Simulation::measure() const {
+  NeighborList copy = impl_->list;
+  DiscState scratch = impl_->d;
+  PassTally tally;
+  impl_->pass_record(scratch, copy, impl_->geometry(), impl_->laws, impl_->dt, tally);
+  ObservableRecord r =
+      shearcell::measure_observables(scratch, impl_->cell, tally, impl_->measure_context());
+  r.step = impl_->cursor.step;
+  r.time = impl_->cursor.time;
+  r.strain = impl_->cursor.strain;
+  return r;
+}
+std::uint64_t Simulation::state_hash() const {
+  return impl_->hash();
+}
+
+}  // namespace shearcell
