@@ -1,8 +1,18 @@
 // The paper's analysis of a run (physics.md "Observables"): the critical-state window,
 // averages with error bars, force distributions with their exponents, velocity profile.
 // Fed during the run by the caller (CLI, service); finish() may be called at any time.
+//
+// Memory: the shear records are kept (one ObservableRecord each, a few hundred bytes);
+// contact forces and frames are reduced on arrival to one histogram / profile per output
+// step, kept in at most AnalysisOptions::max_chunks chunks (strain_chunks.h), i.e. about
+// 2.5 KB x max_chunks for the three force histograms whatever the contact count and run
+// length. The cost of finish() is dominated by the detector: O(candidates x records).
+//
+// Thread safety: every member function may be called from any thread; calls are
+// serialised by an internal mutex (the service reads finish() while the job feeds it).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -11,56 +21,47 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shearcell/analysis/analysis_summary.h"
+#include "shearcell/analysis/block_average.h"
+#include "shearcell/analysis/critical_state_detector.h"
+#include "shearcell/analysis/distribution_fit.h"
+#include "shearcell/analysis/saturating_fit.h"
 #include "shearcell/observables.h"
 #include "shearcell/simulation.h"
 #include "shearcell/snapshot.h"
 
 namespace shearcell::analysis {
 
-/// A mean with its error bar: 3 standard errors of the mean from block averaging over
-/// correlated samples (the paper's convention), and the series' own standard deviation.
-struct Estimate {
-  double mean = 0;
-  double error = 0;   ///< 3 x standard error of the mean (block averaged)
-  double stddev = 0;  ///< of the samples themselves
-  std::int64_t samples = 0;
+struct AnalysisOptions {
+  CriticalStateOptions critical_state;
+  DistributionFitOptions distribution;
+  std::size_t velocity_bins = 20;  ///< bins of y/L in the velocity profile
+  std::size_t max_chunks = 256;    ///< per-output-step accumulators kept (see above)
+  /// transient hardness: q/p is fitted from the start of shear up to the first record
+  /// reaching q0 + fraction (peak - q0); 1 = up to the peak (the paper's "before the peak").
+  double hardness_rise_fraction = 1.0;
 };
 
-struct CriticalStateWindow {
-  bool reached = false;
-  double strain_begin = 0, strain_end = 0;
-  std::int64_t records = 0;
-  std::string reason;  ///< why it was (not) reached, for users
-};
-
-/// P(f/<f>) with P ~ x^alpha below the mean and exp(beta (1 - x)) above.
-struct Distribution {
-  std::vector<double> bin_centers, density;  ///< x = f/<f>
-  double alpha = 0, alpha_error = 0, beta = 0, beta_error = 0;
-  std::int64_t samples = 0;
-};
-
-struct VelocityProfile {
-  std::vector<double> y_over_l, vx_over_v;  ///< <v_x>(y)/V against y/L_z
-};
-
-struct AnalysisSummary {
-  CriticalStateWindow window;
-  std::map<std::string, Estimate> averages;  ///< mu_star, mu_star_bulk, q_over_p, coordination, ...
-  Distribution normal_force, tangential_force, rolling_torque;
-  VelocityProfile velocity_profile;
-  double transient_hardness = 0;  ///< slope d(q/p)/d(strain) before the peak
-  double peak_q_over_p = 0;
-};
+/// Names of the critical-state averages, in the order they are reported.
+const std::vector<std::string>& averaged_observables();
 
 class RunAnalysis {
  public:
   RunAnalysis();
+  explicit RunAnalysis(const AnalysisOptions& options);
   ~RunAnalysis();
+  RunAnalysis(const RunAnalysis&) = delete;
+  RunAnalysis& operator=(const RunAnalysis&) = delete;
+
   void add_record(const ObservableRecord& record);  ///< every record of the run
+  /// Contacts of an output step with its record; ignored unless record.stage == "shear".
   void add_contact_forces(const ObservableRecord& record, const std::vector<ContactForce>& f);
+  /// Free discs of a frame; ignored unless last_record.stage == "shear" and the shear
+  /// velocity V is non-zero. Keyed by last_record.strain.
   void add_frame(const Frame& frame, const ObservableRecord& last_record);
   /// Shear records seen so far; the service answers 409 for analysis until this is > 0.
+  /// Measured from the strain of the last non-shear record before the first shear record
+  /// (0 when there was none).
   double sheared_strain() const;
   AnalysisSummary finish() const;
 
@@ -68,18 +69,5 @@ class RunAnalysis {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-nlohmann::json to_json(const AnalysisSummary& summary);
-
-/// mu*(x) = A - B exp(-C x), weighted least squares (Levenberg-Marquardt).
-struct SaturatingFit {
-  bool converged = false;
-  double a = 0, b = 0, c = 0;
-  double a_error = 0, b_error = 0, c_error = 0;  ///< 1-sigma from the covariance
-  std::string message;
-};
-SaturatingFit fit_saturating_exponential(const std::vector<double>& x,
-                                         const std::vector<double>& y,
-                                         const std::vector<double>& sigma);
 
 }  // namespace shearcell::analysis

@@ -1,0 +1,58 @@
+// What the analysis of a run reports (physics.md "Observables"), and its JSON form, which
+// is the body of GET /v1/jobs/{id}/analysis and of `shearcell analyse`.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "shearcell/analysis/block_average.h"
+
+namespace shearcell::analysis {
+
+struct CriticalStateWindow {
+  bool reached = false;
+  double strain_begin = 0, strain_end = 0;
+  std::int64_t records = 0;
+  std::string reason;            ///< why it was (not) reached, for users
+  std::int64_t begin_index = 0;  ///< first record of the window among the shear records
+  double sheared_strain = 0;     ///< strain sheared so far (the detector's input)
+};
+
+/// P(f/<f>) with P ~ x^alpha below the mean and exp(beta (1 - x)) above.
+/// x = f / <f>, <f> the mean over the contacts of the same output step.
+struct Distribution {
+  std::vector<double> bin_centers, density;  ///< x = f/<f>; only bins holding samples
+  /// NaN where the fit was impossible (reason says why).
+  double alpha = 0, alpha_error = 0, beta = 0, beta_error = 0;
+  std::int64_t samples = 0;  ///< contacts
+  std::int64_t records = 0;  ///< output steps they came from
+  std::string over;          ///< "critical_state" or "all_shear" (window not reached)
+  std::string reason;        ///< empty when both fits succeeded
+};
+
+struct VelocityProfile {
+  std::vector<double> y_over_l, vx_over_v;  ///< <v_x>(y)/V against y/L_z
+  std::int64_t frames = 0;
+  std::string over;  ///< "critical_state" or "all_shear"
+};
+
+struct AnalysisSummary {
+  CriticalStateWindow window;
+  /// mu_star, mu_star_bulk, q_over_p, coordination, ... over the critical-state window;
+  /// empty while it is not reached (window.reason says why).
+  std::map<std::string, Estimate> averages;
+  Distribution normal_force, tangential_force, rolling_torque;
+  VelocityProfile velocity_profile;
+  double transient_hardness = 0;  ///< slope d(q/p)/d(strain) before the peak; NaN if unknown
+  double peak_q_over_p = 0;       ///< NaN without shear records
+  std::string transient_reason;   ///< set when transient_hardness is NaN
+};
+
+/// Never writes NaN or infinity: such numbers become null (with a reason beside them).
+nlohmann::json to_json(const AnalysisSummary& summary);
+
+}  // namespace shearcell::analysis

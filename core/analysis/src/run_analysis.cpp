@@ -1,0 +1,206 @@
+#include "shearcell/analysis/run_analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <mutex>
+
+#include "shearcell/analysis/force_histogram.h"
+#include "shearcell/analysis/linear_fit.h"
+#include "shearcell/analysis/strain_chunks.h"
+#include "shearcell/analysis/velocity_profile_bins.h"
+
+namespace shearcell::analysis {
+namespace {
+
+constexpr const char* kShear = "shear";
+
+/// The three force histograms of one output step, merged as one.
+struct ForceSet {
+  ForceHistogram normal, tangential, rolling;
+  void merge(const ForceSet& o) {
+    normal.merge(o.normal);
+    tangential.merge(o.tangential);
+    rolling.merge(o.rolling);
+  }
+};
+
+}  // namespace
+
+const std::vector<std::string>& averaged_observables() {
+  static const std::vector<std::string> names = {"mu_star",
+                                                 "mu_star_bulk",
+                                                 "q_over_p",
+                                                 "coordination",
+                                                 "coordination_no_rattlers",
+                                                 "coordination_free",
+                                                 "anisotropy",
+                                                 "void_ratio",
+                                                 "solid_fraction",
+                                                 "p",
+                                                 "q",
+                                                 "inertial_number",
+                                                 "blocked_fraction",
+                                                 "sliding_fraction"};
+  return names;
+}
+
+struct RunAnalysis::Impl {
+  explicit Impl(const AnalysisOptions& o)
+      : options(o), forces(o.max_chunks), velocity(o.max_chunks) {}
+
+  double sheared() const { return shear.empty() ? 0.0 : shear.back().strain - origin_strain; }
+  void transient(AnalysisSummary& s, const CriticalStateWindow& w) const;
+
+  AnalysisOptions options;
+  mutable std::mutex mutex;
+  std::vector<ObservableRecord> shear;
+  // The last record before shear started: where the strain is measured from, and q/p's
+  // starting point for the transient hardness.
+  bool have_pre = false;
+  double pre_strain = 0, pre_q_over_p = 0;
+  bool have_origin = false;
+  double origin_strain = 0, origin_q_over_p = 0;
+  StrainChunks<ForceSet> forces;
+  StrainChunks<VelocityProfileBins> velocity;
+};
+
+RunAnalysis::RunAnalysis() : RunAnalysis(AnalysisOptions{}) {}
+RunAnalysis::RunAnalysis(const AnalysisOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+RunAnalysis::~RunAnalysis() = default;
+
+void RunAnalysis::add_record(const ObservableRecord& record) {
+  std::lock_guard lock(impl_->mutex);
+  Impl& m = *impl_;
+  if (record.stage != kShear) {
+    if (m.shear.empty()) {
+      m.have_pre = true;
+      m.pre_strain = record.strain;
+      m.pre_q_over_p = record.q_over_p;
+    }
+    return;
+  }
+  if (m.shear.empty()) {
+    m.have_origin = m.have_pre;
+    m.origin_strain = m.have_pre ? m.pre_strain : 0.0;
+    m.origin_q_over_p = m.pre_q_over_p;
+  }
+  m.shear.push_back(record);
+}
+
+void RunAnalysis::add_contact_forces(const ObservableRecord& record,
+                                     const std::vector<ContactForce>& f) {
+  if (record.stage != kShear || f.empty()) return;
+  // Reduced to histograms outside the lock: the contacts are the bulk of the work.
+  ForceSet set;
+  std::vector<double> v(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) v[k] = f[k].normal_force;
+  set.normal.add_normalised(v);
+  for (std::size_t k = 0; k < f.size(); ++k) v[k] = f[k].tangential_force;
+  set.tangential.add_normalised(v);
+  for (std::size_t k = 0; k < f.size(); ++k) v[k] = f[k].rolling_torque;
+  set.rolling.add_normalised(v);
+  std::lock_guard lock(impl_->mutex);
+  impl_->forces.add(record.strain, std::move(set));
+}
+
+void RunAnalysis::add_frame(const Frame& frame, const ObservableRecord& last_record) {
+  if (last_record.stage != kShear) return;
+  const CellState& cell = frame.cell;
+  const bool walls = cell.top_y > cell.bottom_y;
+  const double l = walls ? cell.top_y - cell.bottom_y : cell.ly;
+  const double v = walls ? cell.top_vx : cell.shear_rate * cell.ly;
+  if (!(l > 0) || !(std::abs(v) > 0) || !std::isfinite(v)) return;
+  VelocityProfileBins bins(impl_->options.velocity_bins);
+  const DiscState& d = frame.discs;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (d.kind[i] != DiscKind::free) continue;
+    double y = walls ? (d.y[i] - cell.bottom_y) / l : d.y[i] / l;
+    if (!walls) y -= std::floor(y);  // periodic in y: fold into [0, 1)
+    bins.add(y, d.vx[i] / v);
+  }
+  bins.add_frame_count(1);
+  std::lock_guard lock(impl_->mutex);
+  impl_->velocity.add(last_record.strain, std::move(bins));
+}
+
+double RunAnalysis::sheared_strain() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->sheared();
+}
+
+void RunAnalysis::Impl::transient(AnalysisSummary& s, const CriticalStateWindow& w) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  s.transient_hardness = s.peak_q_over_p = nan;
+  if (shear.empty()) {
+    s.transient_reason = "no shear records yet";
+    return;
+  }
+  // The peak is looked for before the critical state starts, so that a fluctuation of the
+  // steady state is not taken for it.
+  std::size_t last = shear.size() - 1;
+  if (w.reached && w.begin_index >= 1) last = static_cast<std::size_t>(w.begin_index);
+  std::size_t peak = 0;
+  for (std::size_t k = 1; k <= last; ++k) {
+    if (shear[k].q_over_p > shear[peak].q_over_p) peak = k;
+  }
+  s.peak_q_over_p = shear[peak].q_over_p;
+  std::vector<double> x, y;
+  if (have_origin) {
+    x.push_back(origin_strain);
+    y.push_back(origin_q_over_p);
+  }
+  const double q0 = have_origin ? origin_q_over_p : shear[0].q_over_p;
+  const double level = q0 + options.hardness_rise_fraction * (s.peak_q_over_p - q0);
+  for (std::size_t k = 0; k <= peak; ++k) {
+    x.push_back(shear[k].strain);
+    y.push_back(shear[k].q_over_p);
+    if (shear[k].q_over_p >= level && x.size() >= 2) break;
+  }
+  const LinearFit fit = fit_line(x, y);
+  if (!fit.ok) {
+    s.transient_reason = "fewer than 2 records before the peak of q/p";
+    return;
+  }
+  s.transient_hardness = fit.slope;
+}
+
+AnalysisSummary RunAnalysis::finish() const {
+  std::lock_guard lock(impl_->mutex);
+  const Impl& m = *impl_;
+  AnalysisSummary s;
+  s.window = detect_critical_state(m.shear, m.sheared(), m.options.critical_state);
+  const bool reached = s.window.reached;
+  const double from = reached ? s.window.strain_begin : -std::numeric_limits<double>::infinity();
+  const char* over = reached ? "critical_state" : "all_shear";
+
+  if (reached) {
+    const auto begin = static_cast<std::size_t>(s.window.begin_index);
+    for (const std::string& name : averaged_observables()) {
+      std::vector<double> series;
+      series.reserve(m.shear.size() - begin);
+      for (std::size_t k = begin; k < m.shear.size(); ++k) {
+        m.shear[k].for_each_scalar([&](const char* key, double v) {
+          if (name == key) series.push_back(v);
+        });
+      }
+      s.averages[name] = block_average(series).estimate();
+    }
+  }
+
+  const ForceSet forces = m.forces.merged_from(from, ForceSet{});
+  s.normal_force = fit_distribution(forces.normal, m.options.distribution);
+  s.tangential_force = fit_distribution(forces.tangential, m.options.distribution);
+  s.rolling_torque = fit_distribution(forces.rolling, m.options.distribution);
+  for (Distribution* d : {&s.normal_force, &s.tangential_force, &s.rolling_torque}) d->over = over;
+
+  s.velocity_profile =
+      m.velocity.merged_from(from, VelocityProfileBins(m.options.velocity_bins)).profile();
+  s.velocity_profile.over = over;
+
+  m.transient(s, s.window);
+  return s;
+}
+
+}  // namespace shearcell::analysis
