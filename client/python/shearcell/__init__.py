@@ -1,0 +1,53 @@
+"""Python client of the shearcell simulation service (``shearcelld``).
+
+Standard library only: ``Client`` submits scenes and sweeps, ``Job`` and ``Sweep``
+follow them. ``shearcell.trajectory`` (needs numpy and h5py) reads the H5MD files and
+``shearcell.plots`` (needs matplotlib) draws them; both are imported on demand so that
+the client works on a bare interpreter.
+"""
+
+__version__ = "0.1.0"
+
+from .errors import (  # noqa: E402  (the version must exist before transport imports it)
+    BadRequest,
+    Conflict,
+    ConnectionFailed,
+    Forbidden,
+    InvalidScene,
+    JobFailed,
+    NotFound,
+    PayloadTooLarge,
+    ProtocolError,
+    ServerError,
+    ServiceUnavailable,
+    ShearcellError,
+    Unauthorized,
+    UnsupportedMediaType,
+)
+from .events import Event  # noqa: E402
+from .job import Job, TERMINAL_STATES  # noqa: E402
+from .sweep import Sweep  # noqa: E402
+from .client import Client  # noqa: E402
+
+__all__ = [
+    "__version__",
+    "Client",
+    "Job",
+    "Sweep",
+    "Event",
+    "TERMINAL_STATES",
+    "ShearcellError",
+    "ConnectionFailed",
+    "ProtocolError",
+    "BadRequest",
+    "Unauthorized",
+    "Forbidden",
+    "NotFound",
+    "Conflict",
+    "PayloadTooLarge",
+    "UnsupportedMediaType",
+    "InvalidScene",
+    "ServiceUnavailable",
+    "ServerError",
+    "JobFailed",
+]

@@ -1,0 +1,447 @@
+"""``python3 -m shearcell``: the command line of the client.
+
+Every subcommand takes --url/--token (defaults $SHEARCELL_URL, $SHEARCELL_TOKEN), prints
+one clear line on failure and exits with a code that says what kind of failure it was,
+so scripts can tell "daemon down" from "bad scene" from "job failed".
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+
+from . import __version__
+from .client import DEFAULT_URL, Client, tag_filter
+from .errors import (
+    BadRequest,
+    Conflict,
+    ConnectionFailed,
+    Forbidden,
+    InvalidScene,
+    JobFailed,
+    NotFound,
+    PayloadTooLarge,
+    ProtocolError,
+    ServerError,
+    ServiceUnavailable,
+    ShearcellError,
+    Unauthorized,
+    UnsupportedMediaType,
+)
+from .job import TERMINAL_STATES, Job, describe_failure
+from .progress import ProgressBar, describe_progress, progress_fraction
+from .trajectory import MissingDependency
+
+__all__ = ["main", "build_parser", "EXIT_CODES"]
+
+# Exit codes, most specific first (documented in README.md).
+EXIT_OK = 0
+EXIT_JOB_FAILED = 1        # a waited-for job (or sweep job) ended failed or cancelled
+EXIT_USAGE = 2             # bad arguments, unreadable local file (argparse uses 2 too)
+EXIT_CONNECTION = 3        # the daemon could not be reached
+EXIT_NOT_FOUND = 4
+EXIT_CONFLICT = 5
+EXIT_INVALID = 6           # 400, 413, 415, 422
+EXIT_AUTH = 7              # 401, 403
+EXIT_UNAVAILABLE = 8       # 503
+EXIT_SERVER = 9            # 5xx, unintelligible answers
+EXIT_MISSING_DEPENDENCY = 10
+
+EXIT_CODES = [
+    (JobFailed, EXIT_JOB_FAILED),
+    (ConnectionFailed, EXIT_CONNECTION),
+    (NotFound, EXIT_NOT_FOUND),
+    (Conflict, EXIT_CONFLICT),
+    ((InvalidScene, BadRequest, PayloadTooLarge, UnsupportedMediaType), EXIT_INVALID),
+    ((Unauthorized, Forbidden), EXIT_AUTH),
+    (ServiceUnavailable, EXIT_UNAVAILABLE),
+    ((ServerError, ProtocolError), EXIT_SERVER),
+    (MissingDependency, EXIT_MISSING_DEPENDENCY),
+]
+
+
+def _exit_code(exc: ShearcellError) -> int:
+    for classes, code in EXIT_CODES:
+        if isinstance(exc, classes):  # type: ignore[arg-type]
+            return code
+    return EXIT_USAGE if exc.status is None else EXIT_SERVER
+
+
+# --- argument parsing ------------------------------------------------------------------------
+
+def _connection_options() -> argparse.ArgumentParser:
+    """--url/--token on every subcommand (SUPPRESS so main-level values are not overwritten)."""
+    common = argparse.ArgumentParser(add_help=False)
+    group = common.add_argument_group("connection")
+    group.add_argument("--url", default=argparse.SUPPRESS,
+                       help=f"daemon base URL (default: $SHEARCELL_URL, else {DEFAULT_URL})")
+    group.add_argument("--token", default=argparse.SUPPRESS,
+                       help="bearer token (default: $SHEARCELL_TOKEN)")
+    group.add_argument("--token-file", default=argparse.SUPPRESS, metavar="FILE",
+                       help="read the bearer token from FILE (the daemon's --token-file)")
+    group.add_argument("--timeout", type=float, default=argparse.SUPPRESS,
+                       help="socket timeout of one request in seconds (default 30)")
+    return common
+
+
+def _tag(text: str) -> tuple:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"a tag is KEY=VALUE, got {text!r}")
+    key, value = text.split("=", 1)
+    if not key:
+        raise argparse.ArgumentTypeError(f"a tag needs a key, got {text!r}")
+    return key, value
+
+
+def _json_scalar(text: str) -> Any:
+    """Sweep values as JSON (0.5, true, "x"); bare words stay strings."""
+    try:
+        return json.loads(text)
+    except ValueError:
+        return text
+
+
+def build_parser() -> argparse.ArgumentParser:
+    common = _connection_options()
+    parser = argparse.ArgumentParser(
+        prog="python3 -m shearcell", parents=[common],
+        description="Client of the shearcell DEM shear simulation service (shearcelld).",
+        epilog="Exit codes: 0 ok, 1 job failed/cancelled, 2 usage, 3 daemon unreachable, 4 not found, "
+               "5 conflict, 6 invalid input, 7 unauthorized, 8 unavailable, 9 server error, "
+               "10 missing optional module.",
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    def add(name: str, help_text: str) -> argparse.ArgumentParser:
+        return sub.add_parser(name, parents=[common], help=help_text, description=help_text)
+
+    p = add("submit", "submit a scene (JSON file) as a new job and print its id")
+    p.add_argument("scene", metavar="SCENE.json")
+    p.add_argument("--tag", action="append", type=_tag, default=[], metavar="K=V",
+                   help="attach a tag (repeatable)")
+    p.add_argument("--idempotency-key", metavar="KEY",
+                   help="resubmitting with the same key returns the original job")
+    p.add_argument("--wait", action="store_true", help="wait for the job to finish (progress bar on a TTY)")
+    p.add_argument("--json", action="store_true", help="print the job document as JSON")
+
+    p = add("status", "show one job, or list jobs (newest first)")
+    p.add_argument("id", nargs="?", metavar="ID")
+    p.add_argument("--state", help="list only jobs in this state")
+    p.add_argument("--tag", type=_tag, metavar="K=V", help="list only jobs with this tag")
+    p.add_argument("--json", action="store_true", help="print JSON documents")
+
+    p = add("watch", "follow a job live: progress and the latest observables, until it ends")
+    p.add_argument("id", metavar="ID")
+    p.add_argument("--json", action="store_true", help="print every event as one JSON line")
+
+    p = add("download", "save a finished job's trajectory (HDF5)")
+    p.add_argument("id", metavar="ID")
+    p.add_argument("-o", "--output", metavar="FILE", help="target file or directory (default ./ID.h5)")
+
+    p = add("analysis", "print a job's critical-state analysis")
+    p.add_argument("id", metavar="ID")
+    p.add_argument("--json", action="store_true", help="print the whole analysis as JSON")
+
+    p = add("cancel", "cancel a job (or a sweep with --sweep)")
+    p.add_argument("id", metavar="ID")
+    p.add_argument("--sweep", action="store_true", help="ID is a sweep: cancel all its unfinished jobs")
+
+    p = add("log", "print a job's log")
+    p.add_argument("id", metavar="ID")
+
+    p = add("sweep", "submit a sweep: one job per value (and seed) of a scene parameter")
+    p.add_argument("scene", metavar="SCENE.json")
+    p.add_argument("--parameter", required=True, metavar="PTR",
+                   help="JSON Pointer into the scene, e.g. /contact/rotation_threshold/mu_c")
+    p.add_argument("--values", required=True, nargs="+", type=_json_scalar, metavar="V")
+    p.add_argument("--seeds", nargs="+", type=int, metavar="S")
+    p.add_argument("--fit", default="saturating_exponential", help="fit of the table (default %(default)s; 'none' for none)")
+    p.add_argument("--wait", action="store_true", help="wait for every job, then print the table and fit")
+    p.add_argument("--json", action="store_true", help="print the sweep document as JSON")
+
+    p = add("plot", "write PNG figures of a job, a sweep (sweep id) or a trajectory file")
+    p.add_argument("target", metavar="ID|FILE")
+    p.add_argument("--out", default=".", metavar="DIR", help="output directory (default .)")
+    return parser
+
+
+def _client(args: argparse.Namespace) -> Client:
+    token = getattr(args, "token", None)
+    token_file = getattr(args, "token_file", None)
+    if token is None and token_file:
+        try:
+            token = Path(token_file).read_text().strip()
+        except OSError as exc:
+            raise ShearcellError(f"cannot read token file {token_file}: {exc.strerror or exc}") from exc
+    return Client(getattr(args, "url", None), token=token, timeout=getattr(args, "timeout", 30.0))
+
+
+# --- output helpers -------------------------------------------------------------------------
+
+def _print_json(doc: Any) -> None:
+    json.dump(doc, sys.stdout, indent=2, sort_keys=True)
+    sys.stdout.write("\n")
+
+
+def _job_line(doc: Mapping[str, Any]) -> str:
+    frac = progress_fraction(doc.get("progress") or {})
+    tags = ",".join(f"{k}={v}" for k, v in (doc.get("tags") or {}).items())
+    pct = f"{frac * 100:5.1f}%" if frac is not None else "    -"
+    stage = (doc.get("progress") or {}).get("stage") or ""
+    return f"{doc.get('id', '?'):<28} {doc.get('state', '?'):<11} {pct} {stage:<9} {tags}"
+
+
+OBSERVABLES_SHOWN = ("strain", "p", "q_over_p", "mu_star", "coordination", "solid_fraction", "inertial_number")
+
+
+def _observables_line(record: Mapping[str, Any]) -> str:
+    parts = [f"{k}={record[k]:.4g}" for k in OBSERVABLES_SHOWN
+             if isinstance(record.get(k), (int, float)) and not isinstance(record.get(k), bool)]
+    return f"[{record.get('stage', '?')}] step {record.get('step', '?')}  " + "  ".join(parts)
+
+
+def _final(doc: Mapping[str, Any]) -> int:
+    """Report a terminal job and map its state to the exit code."""
+    if doc.get("state") == "succeeded":
+        return EXIT_OK
+    print(f"shearcell: {describe_failure(dict(doc))}", file=sys.stderr)
+    return EXIT_JOB_FAILED
+
+
+# --- commands -----------------------------------------------------------------------------
+
+def cmd_submit(args: argparse.Namespace) -> int:
+    client = _client(args)
+    job = client.submit(args.scene, tags=dict(args.tag) or None, idempotency_key=args.idempotency_key)
+    if args.json and not args.wait:
+        _print_json(job.document)
+    else:
+        print(job.id)
+        sys.stdout.flush()
+    if not args.wait:
+        return EXIT_OK
+    doc = job.wait(progress=True)
+    if args.json:
+        _print_json(doc)
+    else:
+        print(f"{job.id} {doc.get('state')}")
+    return _final(doc)
+
+
+def cmd_status(args: argparse.Namespace) -> int:
+    client = _client(args)
+    if args.id:
+        doc = client.get_job(args.id).document
+        if args.json:
+            _print_json(doc)
+            return EXIT_OK
+        print(f"id:       {doc.get('id')}")
+        print(f"state:    {doc.get('state')}")
+        if doc.get("progress"):
+            print(f"progress: {describe_progress(doc['progress'])}")
+        if doc.get("tags"):
+            print("tags:     " + ", ".join(f"{k}={v}" for k, v in doc["tags"].items()))
+        for key in ("created_at", "started_at", "finished_at"):
+            if doc.get(key):
+                print(f"{key.replace('_at', ''):<9} {doc[key]}")
+        if doc.get("error"):
+            print(f"error:    {describe_failure(doc)}")
+        return EXIT_OK
+    jobs = [j.document for j in client.jobs(state=args.state, tag=tag_filter(args.tag))]
+    if args.json:
+        _print_json(jobs)
+    else:
+        for doc in jobs:
+            print(_job_line(doc))
+    return EXIT_OK
+
+
+def cmd_watch(args: argparse.Namespace) -> int:
+    client = _client(args)
+    job = client.get_job(args.id)
+    interactive = sys.stderr.isatty() and not args.json
+    bar = ProgressBar(sys.stderr, enabled=interactive, label=job.id)
+    state = job.state
+    progress: Dict[str, Any] = dict(job.progress)
+
+    def reconnecting(error: BaseException) -> None:
+        if not args.json:
+            bar.close()
+            print(f"shearcell: {error}; reconnecting", file=sys.stderr)
+
+    with job.stream(on_reconnect=reconnecting) as events:
+        for event in events:
+            if args.json:
+                print(json.dumps(event.to_json()), flush=True)
+                continue
+            if event.type == "state":
+                state = event.data.get("state", state)
+                bar.close()
+                print(f"state: {state}" + (f" ({event.data['reason']})" if event.data.get("reason") else ""), flush=True)
+            elif event.type == "progress":
+                progress = event.data
+                bar.update(progress, state)
+            elif event.type == "observables":
+                bar.close()
+                print(_observables_line(event.data), flush=True)
+                bar.update(progress, state, force=True)
+            elif event.type == "log" and event.data.get("message"):
+                bar.close()
+                print(f"log: {event.data['message']}", flush=True)
+    bar.close()
+    doc = job.status()
+    if not args.json:
+        print(f"{job.id} {doc.get('state')}")
+    return _final(doc)
+
+
+def cmd_download(args: argparse.Namespace) -> int:
+    path = _client(args).job(args.id).download(args.output)
+    print(path)
+    return EXIT_OK
+
+
+def cmd_analysis(args: argparse.Namespace) -> int:
+    doc = _client(args).job(args.id).analysis()
+    if args.json:
+        _print_json(doc)
+        return EXIT_OK
+    window = doc.get("window") or doc.get("critical_state") or {}
+    if window:
+        print("critical state: " + ("reached" if window.get("reached") else "not reached")
+              + (f" over strain {window.get('strain_begin'):.4g}..{window.get('strain_end'):.4g}"
+                 if isinstance(window.get("strain_begin"), (int, float)) and isinstance(window.get("strain_end"), (int, float)) else "")
+              + (f" ({window['reason']})" if window.get("reason") else ""))
+    averages = doc.get("averages") or {}
+    for name, est in sorted(averages.items()):
+        if isinstance(est, Mapping) and isinstance(est.get("mean"), (int, float)):
+            err = est.get("error")
+            print(f"  {name:<26} {est['mean']:.5g}" + (f" ± {err:.2g}" if isinstance(err, (int, float)) else ""))
+    for key in ("normal_force", "tangential_force", "rolling_torque"):
+        dist = doc.get(key) or (doc.get("distributions") or {}).get(key)
+        if isinstance(dist, Mapping) and "alpha" in dist:
+            print(f"  P({key}): alpha={dist.get('alpha'):.3g} ± {dist.get('alpha_error', 0):.2g}, "
+                  f"beta={dist.get('beta'):.3g} ± {dist.get('beta_error', 0):.2g}")
+    if not window and not averages:
+        _print_json(doc)
+    return EXIT_OK
+
+
+def cmd_cancel(args: argparse.Namespace) -> int:
+    client = _client(args)
+    doc = client.get_sweep(args.id).cancel() if args.sweep else client.job(args.id).cancel()
+    print(f"{args.id} {doc.get('state', 'cancelling')}")
+    return EXIT_OK
+
+
+def cmd_log(args: argparse.Namespace) -> int:
+    sys.stdout.write(_client(args).job(args.id).log())
+    return EXIT_OK
+
+
+def _print_sweep_table(doc: Mapping[str, Any]) -> None:
+    from .plots import _fit_parameters, _row_value  # numpy-free helpers
+
+    rows = doc.get("table") or []
+    if rows:
+        print(f"{'value':>10}  {'mu_star':>10}  {'± err':>8}  {'q_over_p':>10}  {'± err':>8}")
+        for row in rows:
+            mu, mu_err = _row_value(row, "mu_star")
+            qp, qp_err = _row_value(row, "q_over_p")
+            fmt = lambda v, w: f"{v:>{w}.4g}" if v is not None else " " * (w - 1) + "-"  # noqa: E731
+            print(f"{fmt(row.get('value'), 10)}  {fmt(mu, 10)}  {fmt(mu_err, 8)}  {fmt(qp, 10)}  {fmt(qp_err, 8)}")
+    fit = doc.get("fit")
+    params = _fit_parameters(fit) if isinstance(fit, Mapping) else None
+    if params:
+        print(f"fit: mu* = {params['A']:.4g} - {params['B']:.4g} exp(-{params['C']:.4g} x)")
+    elif fit:
+        print("fit: " + json.dumps(fit))
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    client = _client(args)
+    fit = None if args.fit in ("", "none") else args.fit
+    sweep = client.sweep(args.scene, args.parameter, args.values, seeds=args.seeds, fit=fit)
+    if not args.wait:
+        if args.json:
+            _print_json(sweep.document)
+        else:
+            print(sweep.id)
+            for entry in sweep.document.get("jobs") or []:
+                print(f"  value={entry.get('value')} seed={entry.get('seed')} job={entry.get('job_id')}")
+        return EXIT_OK
+    print(sweep.id, flush=True)
+    doc = sweep.wait(progress=True)
+    if args.json:
+        _print_json(doc)
+    else:
+        print(f"{sweep.id} {doc.get('state')}")
+        _print_sweep_table(doc)
+    failed = [e for e in doc.get("jobs") or [] if e.get("state") != "succeeded"]
+    for entry in failed:
+        print(f"shearcell: job {entry.get('job_id')} (value {entry.get('value')}, seed {entry.get('seed')}) "
+              f"ended {entry.get('state')}", file=sys.stderr)
+    return EXIT_JOB_FAILED if failed else EXIT_OK
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from . import plots
+
+    target = Path(args.target)
+    if target.is_file():
+        written = plots.plot_trajectory_file(target, args.out)
+    else:
+        client = _client(args)
+        try:
+            job = client.get_job(args.target)
+        except NotFound:
+            written = plots.plot_sweep_result(client.get_sweep(args.target), args.out)
+        else:
+            if job.state not in TERMINAL_STATES:
+                raise Conflict(f"job {job.id} is {job.state}; plot it when it has finished", status=409)
+            written = plots.plot_job(job, args.out)
+    for path in written:
+        print(path)
+    return EXIT_OK
+
+
+COMMANDS: Dict[str, Callable[[argparse.Namespace], int]] = {
+    "submit": cmd_submit,
+    "status": cmd_status,
+    "watch": cmd_watch,
+    "download": cmd_download,
+    "analysis": cmd_analysis,
+    "cancel": cmd_cancel,
+    "log": cmd_log,
+    "sweep": cmd_sweep,
+    "plot": cmd_plot,
+}
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except ShearcellError as exc:
+        lines = str(exc).splitlines() or [exc.__class__.__name__]
+        print(f"shearcell: error: {lines[0]}", file=sys.stderr)
+        for line in lines[1:]:
+            print(f"shearcell:   {line.strip()}", file=sys.stderr)
+        return _exit_code(exc)
+    except TimeoutError as exc:
+        print(f"shearcell: error: {exc}", file=sys.stderr)
+        return EXIT_CONNECTION
+    except KeyboardInterrupt:
+        print("shearcell: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        try:
+            sys.stdout.close()
+        except OSError:
+            pass
+        return EXIT_OK

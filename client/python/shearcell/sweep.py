@@ -1,0 +1,118 @@
+"""A parameter sweep: one job per value and seed, aggregated and fitted by the service."""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Dict, List, Optional
+
+from .errors import ConnectionFailed, ProtocolError, ServiceUnavailable
+from .events import Backoff
+from .job import TERMINAL_STATES, Job
+from .progress import ProgressBar
+from .transport import Transport
+
+__all__ = ["Sweep"]
+
+
+class Sweep:
+    """A handle on one sweep; ``document`` is the last sweep resource fetched.
+
+    ``table`` (one row per value: critical-state means and error bars over seeds) and
+    ``fit`` (e.g. μ* = A − B e^{−C x} with uncertainties) are the service's; the client
+    does not recompute them, so every client sees the same numbers.
+    """
+
+    def __init__(self, transport: Transport, sweep_id: str, document: Optional[Dict[str, Any]] = None) -> None:
+        self._transport = transport
+        self.id = sweep_id
+        self.document: Dict[str, Any] = dict(document or {"id": sweep_id})
+
+    def __repr__(self) -> str:
+        return f"Sweep({self.id!r}, state={self.state!r})"
+
+    @property
+    def state(self) -> Optional[str]:
+        return self.document.get("state")
+
+    @property
+    def parameter(self) -> Optional[str]:
+        return self.document.get("parameter")
+
+    @property
+    def jobs(self) -> List[Job]:
+        """The member jobs (value, seed in each Job's ``sweep_entry``)."""
+        out = []
+        for entry in self.document.get("jobs") or []:
+            job = Job(self._transport, str(entry.get("job_id") or entry.get("id")),
+                      {"id": entry.get("job_id") or entry.get("id"), "state": entry.get("state")})
+            job.sweep_entry = dict(entry)  # type: ignore[attr-defined]
+            out.append(job)
+        return out
+
+    @property
+    def table(self) -> List[Dict[str, Any]]:
+        """Rows of the last fetched document (fetches once if none was fetched yet)."""
+        if "table" not in self.document:
+            self.status()
+        return list(self.document.get("table") or [])
+
+    @property
+    def fit(self) -> Optional[Dict[str, Any]]:
+        if "fit" not in self.document and "table" not in self.document:
+            self.status()
+        fit = self.document.get("fit")
+        return dict(fit) if isinstance(fit, dict) else None
+
+    def status(self) -> Dict[str, Any]:
+        doc = self._transport.json("GET", f"/v1/sweeps/{self.id}")
+        if not isinstance(doc, dict):
+            raise ProtocolError(f"GET /v1/sweeps/{self.id} did not answer a JSON object")
+        self.document = doc
+        return doc
+
+    refresh = status
+
+    def finished(self) -> bool:
+        """True when the aggregate state, or else every member job, is terminal."""
+        if self.state in TERMINAL_STATES:
+            return True
+        entries = self.document.get("jobs") or []
+        return bool(entries) and all(e.get("state") in TERMINAL_STATES for e in entries)
+
+    def cancel(self) -> Dict[str, Any]:
+        doc = self._transport.json("POST", f"/v1/sweeps/{self.id}/cancel")
+        return doc if isinstance(doc, dict) else {}
+
+    def wait(self, progress: bool = True, *, timeout: Optional[float] = None,
+             poll_interval: float = 1.0, progress_stream: Any = None,
+             reconnect_for: float = 60.0) -> Dict[str, Any]:
+        """Block until every job of the sweep is terminal; return the final document.
+
+        The bar counts finished jobs; connection failures are retried like Job.wait.
+        """
+        bar = ProgressBar(progress_stream, enabled=None if progress else False, label=self.id)
+        deadline = None if timeout is None else time.monotonic() + timeout
+        backoff = Backoff(initial=poll_interval, maximum=5.0, give_up_after=reconnect_for)
+        try:
+            while True:
+                try:
+                    doc = self.status()
+                    backoff.reset()
+                except (ConnectionFailed, ServiceUnavailable) as exc:
+                    backoff.wait(exc, getattr(exc, "retry_after", None))
+                    continue
+                entries = doc.get("jobs") or []
+                done = sum(1 for e in entries if e.get("state") in TERMINAL_STATES)
+                bar.update({"fraction": done / len(entries) if entries else None,
+                            "stage": f"{done}/{len(entries)} jobs"}, doc.get("state"))
+                if self.finished():
+                    # The aggregate (table, fit) may trail the last job by one update.
+                    if self.state not in TERMINAL_STATES:
+                        time.sleep(poll_interval)
+                        self.status()
+                    return self.document
+                if deadline is not None and time.monotonic() >= deadline:
+                    raise TimeoutError(f"sweep {self.id} is still {doc.get('state')} after {timeout} s")
+                time.sleep(poll_interval)
+        finally:
+            bar.close()
