@@ -246,9 +246,12 @@ def cmd_status(args: argparse.Namespace) -> int:
             print(f"progress: {describe_progress(doc['progress'])}")
         if doc.get("tags"):
             print("tags:     " + ", ".join(f"{k}={v}" for k, v in doc["tags"].items()))
+        timings = {**doc, **(doc.get("timings") or {})}
         for key in ("created_at", "started_at", "finished_at"):
-            if doc.get(key):
-                print(f"{key.replace('_at', ''):<9} {doc[key]}")
+            if timings.get(key):
+                print(f"{key.replace('_at', '') + ':':<9} {timings[key]}")
+        if doc.get("resumes"):
+            print(f"resumes:  {doc['resumes']}")
         if doc.get("error"):
             print(f"error:    {describe_failure(doc)}")
         return EXIT_OK

@@ -8,7 +8,6 @@ imported on first use so the rest of the package runs without it.
 
 from __future__ import annotations
 
-import math
 import os
 from pathlib import Path
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
