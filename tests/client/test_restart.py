@@ -17,6 +17,7 @@ def test_stream_resumes_across_a_daemon_restart(make_daemon) -> None:
     errors = []
     seen = []
     restarter = None
+    restart_errors: list = []
     stream = job.stream(backoff=Backoff(initial=0.1, maximum=1.0, give_up_after=60),
                         on_reconnect=errors.append, read_timeout=20)
     for event in stream:
@@ -29,12 +30,16 @@ def test_stream_resumes_across_a_daemon_restart(make_daemon) -> None:
 
             def restart() -> None:
                 time.sleep(1.0)
-                daemon.start(port=port)
+                try:
+                    daemon.start(port=port)
+                except BaseException as exc:  # pytest.fail inside a thread: report it below
+                    restart_errors.append(exc)
 
             restarter = threading.Thread(target=restart)
             restarter.start()
     assert restarter is not None, "the job ended before the shear stage was observed"
     restarter.join()
+    assert not restart_errors, f"the daemon did not restart: {restart_errors}"
     assert stream.reconnects >= 1 and errors, "the stream never had to reconnect"
     seqs = [e.seq for e in seen]
     assert seqs == sorted(set(seqs)), "duplicated or out-of-order seq"

@@ -362,6 +362,8 @@ def _print_sweep_table(doc: Mapping[str, Any]) -> None:
     params = _fit_parameters(fit) if isinstance(fit, Mapping) else None
     if params:
         print(f"fit: mu* = {params['A']:.4g} - {params['B']:.4g} exp(-{params['C']:.4g} x)")
+    elif isinstance(fit, Mapping) and fit.get("message"):
+        print(f"fit: not available: {fit['message']}")
     elif fit:
         print("fit: " + json.dumps(fit))
 

@@ -125,14 +125,19 @@ class Client:
 
     def sweep(self, base_scene: SceneLike, parameter: str, values: Sequence[Any],
               seeds: Optional[Iterable[int]] = None,
-              fit: Optional[str] = "saturating_exponential") -> Sweep:
-        """Submit a sweep: one job per value of the JSON Pointer ``parameter`` and seed."""
+              fit: Optional[str] = "saturating_exponential",
+              tags: Optional[Mapping[str, Any]] = None) -> Sweep:
+        """Submit a sweep: one job per value of the JSON Pointer ``parameter`` and seed.
+
+        ``fit=None`` asks for no fit; ``tags`` are given to every job of the sweep.
+        """
         scene, _ = load_scene(base_scene)
         body: Dict[str, Any] = {"scene": scene, "parameter": parameter, "values": list(values)}
         if seeds is not None:
             body["seeds"] = [int(s) for s in seeds]
-        if fit:
-            body["fit"] = fit
+        body["fit"] = fit or "none"
+        if tags:
+            body["tags"] = {str(k): str(v) for k, v in tags.items()}
         doc = self.transport.json("POST", "/v1/sweeps", body=body)
         if not isinstance(doc, dict) or not doc.get("id"):
             raise ProtocolError(f"expected a sweep object with an id, got {str(doc)[:200]}")

@@ -136,6 +136,10 @@ class Job:
                 cursor = page["next"]
             if page.get("done") or (not follow and not items):
                 return
+            if not items:
+                # The daemon answers a long-poll at once when its stream cap is reached;
+                # pause so that a busy daemon is not polled in a tight loop.
+                time.sleep(0.25)
 
     def observables(self, after: Optional[int] = None, *, follow: bool = True, wait: float = 10.0) -> List[Dict[str, Any]]:
         """All observable records (of a finished job, or until the running one finishes)."""

@@ -157,8 +157,9 @@ def _fit_parameters(fit: Optional[Mapping[str, Any]]) -> Optional[Dict[str, floa
 def _row_value(row: Mapping[str, Any], name: str) -> Tuple[Optional[float], Optional[float]]:
     """(mean, error bar) of one quantity of a sweep table row."""
     raw = row.get(name)
-    if raw is None and isinstance(row.get("averages"), Mapping):
-        raw = row["averages"].get(name)
+    for nested in ("quantities", "averages"):
+        if raw is None and isinstance(row.get(nested), Mapping):
+            raw = row[nested].get(name)
     mean, err = _scalar(raw), _error(raw)
     if err is None:
         err = _scalar(row.get(f"{name}_error"))

@@ -44,6 +44,14 @@ def progress_fraction(progress: Mapping[str, Any]) -> Optional[float]:
     return None if frac is None else min(max(frac, 0.0), 1.0)
 
 
+def _compact(value: float) -> str:
+    """1234567 -> '1.23M': rates stay short enough for one terminal line."""
+    for factor, suffix in ((1e9, "G"), (1e6, "M"), (1e3, "k")):
+        if abs(value) >= factor:
+            return f"{value / factor:.3g}{suffix}"
+    return f"{value:.3g}"
+
+
 def describe_progress(progress: Optional[Mapping[str, Any]], state: Optional[str] = None) -> str:
     """'shear  strain 0.021/0.050  1.2e+04 steps/s  ETA 0:03' (the fields that are known)."""
     parts = []
@@ -58,7 +66,7 @@ def describe_progress(progress: Optional[Mapping[str, Any]], state: Optional[str
         parts.append(f"step {int(step)}" + (f"/{int(total)}" if total else ""))
     rate = _num(progress, "steps_per_second")
     if rate is not None:
-        parts.append(f"{rate:.3g} steps/s")
+        parts.append(f"{_compact(rate)} steps/s")
     eta = _num(progress, "eta_s")
     if eta is not None and state not in ("succeeded", "failed", "cancelled"):
         parts.append(f"ETA {format_duration(eta)}")
@@ -93,11 +101,12 @@ class ProgressBar:
         if state == "succeeded":
             frac = 1.0
         text = describe_progress(progress, state)
-        width = max(10, min(30, columns - len(text) - len(self.label) - 12))
+        label = self.label + " " if self.label and columns >= len(text) + len(self.label) + 30 else ""
+        width = max(10, min(30, columns - len(text) - len(label) - 12))
         filled = int(round((frac or 0.0) * width))
         bar = "#" * filled + "-" * (width - filled)
         pct = f"{frac * 100:5.1f}%" if frac is not None else "  ?  "
-        line = f"{self.label + ' ' if self.label else ''}[{bar}] {pct}  {text}"
+        line = f"{label}[{bar}] {pct}  {text}"
         return line[: columns - 1]
 
     def update(self, progress: Optional[Mapping[str, Any]], state: Optional[str] = None, force: bool = False) -> None:
