@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "shearcell/analysis/block_average.h"
-#include "shearcell/analysis/linear_fit.h"
 
 namespace shearcell::analysis {
 namespace {
@@ -32,36 +31,76 @@ struct Trend {
   double t = 0;
 };
 
-/// Is there a trend of y against x over [begin, end)? The slope's error is inflated by
-/// the statistical inefficiency of the residuals, since neighbouring records are
-/// correlated and the plain OLS error would call noise a trend.
-Trend trend(const std::vector<double>& x, const std::vector<double>& y, std::size_t begin,
-            std::size_t end, double sigmas) {
-  Trend out;
-  const std::span<const double> xs(x.data() + begin, end - begin);
-  const std::span<const double> ys(y.data() + begin, end - begin);
-  const LinearFit fit = fit_line(xs, ys);
-  if (!fit.ok) return out;
-  out.slope = fit.slope;
-  std::vector<double> residual(xs.size());
-  for (std::size_t k = 0; k < xs.size(); ++k) {
-    residual[k] = ys[k] - fit.intercept - fit.slope * xs[k];
+/// Least-squares slope of y against x over [begin, end), and sum (x - <x>)^2.
+void slope_of(const std::vector<double>& x, const std::vector<double>& y, std::size_t begin,
+              std::size_t end, double& slope, double& sxx, double& intercept) {
+  const double n = static_cast<double>(end - begin);
+  double xm = 0, ym = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    xm += x[k];
+    ym += y[k];
   }
+  xm /= n;
+  ym /= n;
+  double sxy = 0;
+  sxx = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    sxx += (x[k] - xm) * (x[k] - xm);
+    sxy += (x[k] - xm) * (y[k] - ym);
+  }
+  slope = sxx > 0 ? sxy / sxx : 0.0;
+  intercept = ym - slope * xm;
+}
+
+/// The noise of a series: its scatter about a straight line and the statistical
+/// inefficiency of that scatter (block averaging), measured over the reference window.
+struct Noise {
+  double sigma = 0;  ///< standard deviation of one record about the line
+  double tau = 1;    ///< records per independent record
+  double dof = 1;    ///< of the estimate: n / tau - 2
+};
+
+Noise noise_of(const std::vector<double>& x, const std::vector<double>& y, std::size_t begin,
+               std::size_t end) {
+  Noise out;
+  double slope = 0, sxx = 0, intercept = 0;
+  slope_of(x, y, begin, end, slope, sxx, intercept);
+  std::vector<double> residual(end - begin);
+  double ss = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const double r = y[k] - intercept - slope * x[k];
+    residual[k - begin] = r;
+    ss += r * r;
+  }
+  const double n = static_cast<double>(end - begin);
+  out.sigma = std::sqrt(ss / std::max(n - 2, 1.0));
   const BlockAverage blocks = block_average(residual);
-  const double tau = std::isfinite(blocks.inefficiency) ? std::max(1.0, blocks.inefficiency) : 1.0;
-  const double se = fit.slope_error * std::sqrt(tau);
-  const double n = static_cast<double>(xs.size());
+  out.tau = std::isfinite(blocks.inefficiency) ? std::max(1.0, blocks.inefficiency) : 1.0;
+  out.dof = std::max(n / out.tau - 2, 1.0);
+  return out;
+}
+
+/// Is there a trend of y against x over [begin, end)? The slope's error comes from the
+/// reference noise, inflated by its inefficiency since neighbouring records are correlated.
+Trend trend(const std::vector<double>& x, const std::vector<double>& y, std::size_t begin,
+            std::size_t end, const Noise& noise, double sigmas) {
+  Trend out;
+  double sxx = 0, intercept = 0;
+  slope_of(x, y, begin, end, out.slope, sxx, intercept);
+  if (!(sxx > 0)) return out;
+  const double se = noise.sigma * std::sqrt(noise.tau / sxx);
   if (!(se > 0)) {
     // A noise-free series: any change at all over the window is a trend.
     double scale = 0;
-    for (double v : ys) scale = std::max(scale, std::abs(v));
-    const double change = std::abs(fit.slope) * (xs.back() - xs.front());
+    for (std::size_t k = begin; k < end; ++k) scale = std::max(scale, std::abs(y[k]));
+    const double change = std::abs(out.slope) * (x[end - 1] - x[begin]);
     out.significant = change > 1e-12 * std::max(scale, 1e-300);
-    out.t = out.significant ? std::copysign(std::numeric_limits<double>::infinity(), fit.slope) : 0;
+    out.t =
+        out.significant ? std::copysign(std::numeric_limits<double>::infinity(), out.slope) : 0.0;
     return out;
   }
-  out.t = fit.slope / se;
-  out.significant = std::abs(out.t) > t_quantile(sigmas, n / tau - 2.0);
+  out.t = out.slope / se;
+  out.significant = std::abs(out.t) > t_quantile(sigmas, noise.dof);
   return out;
 }
 
@@ -74,6 +113,7 @@ std::string fmt(double v) {
 struct Series {
   const char* name;
   std::vector<double> values;
+  Noise noise;
 };
 
 }  // namespace
@@ -97,7 +137,7 @@ CriticalStateWindow detect_critical_state(std::span<const ObservableRecord> reco
     return w;
   }
   std::vector<double> strain(n);
-  std::array<Series, 3> series{Series{"e", {}}, Series{"p", {}}, Series{"q", {}}};
+  std::array<Series, 3> series{Series{"e", {}, {}}, Series{"p", {}, {}}, Series{"q", {}, {}}};
   for (auto& s : series) s.values.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     strain[k] = records[k].strain;
@@ -116,15 +156,21 @@ CriticalStateWindow detect_critical_state(std::span<const ObservableRecord> reco
     return w;
   }
 
+  // The noise is measured once, over the shortest window at the end: the part of the run
+  // closest to the critical state. Measuring it over each candidate window instead would
+  // count the misfit of a straight line to a transient as noise (and as correlation), and
+  // so hide the very transient the test is looking for.
+  for (Series& s : series) s.noise = noise_of(strain, s.values, k_max, n);
+
   auto passes = [&](std::size_t begin, std::vector<std::string>* trends) {
     bool ok = true;
     const std::size_t half = begin + (n - begin) / 2;
     for (const Series& s : series) {
-      Trend t = trend(strain, s.values, begin, n, options.significance_sigmas);
+      Trend t = trend(strain, s.values, begin, n, s.noise, options.significance_sigmas);
       // The first half guards against a window straddling a peak, whose overall slope
       // can vanish by symmetry.
       if (!t.significant && half - begin >= min_records / 2) {
-        t = trend(strain, s.values, begin, half, options.significance_sigmas);
+        t = trend(strain, s.values, begin, half, s.noise, options.significance_sigmas);
       }
       if (t.significant) {
         ok = false;

@@ -141,11 +141,36 @@ void RunAnalysis::Impl::transient(AnalysisSummary& s, const CriticalStateWindow&
   // steady state is not taken for it.
   std::size_t last = shear.size() - 1;
   if (w.reached && w.begin_index >= 1) last = static_cast<std::size_t>(w.begin_index);
-  std::size_t peak = 0;
+  std::size_t top = 0;
   for (std::size_t k = 1; k <= last; ++k) {
-    if (shear[k].q_over_p > shear[peak].q_over_p) peak = k;
+    if (shear[k].q_over_p > shear[top].q_over_p) top = k;
   }
-  s.peak_q_over_p = shear[peak].q_over_p;
+  s.peak_q_over_p = shear[top].q_over_p;
+  // On a rounded or flat-topped peak the maximum is wherever the noise put it; the rise
+  // ends at the first record within 2 noise deviations of it. The noise is the scatter
+  // over the critical state, or else that of successive differences.
+  double noise = 0;
+  if (w.reached && shear.size() - static_cast<std::size_t>(w.begin_index) >= 2) {
+    std::vector<double> tail;
+    for (auto k = static_cast<std::size_t>(w.begin_index); k < shear.size(); ++k) {
+      tail.push_back(shear[k].q_over_p);
+    }
+    noise = block_average(tail).stddev;
+  } else if (last >= 2) {
+    double ss = 0;
+    for (std::size_t k = 1; k <= last; ++k) {
+      const double dq = shear[k].q_over_p - shear[k - 1].q_over_p;
+      ss += dq * dq;
+    }
+    noise = std::sqrt(ss / static_cast<double>(last) / 2.0);
+  }
+  std::size_t peak = top;
+  for (std::size_t k = 0; k < top; ++k) {
+    if (shear[k].q_over_p >= s.peak_q_over_p - 2 * noise) {
+      peak = k;
+      break;
+    }
+  }
   std::vector<double> x, y;
   if (have_origin) {
     x.push_back(origin_strain);

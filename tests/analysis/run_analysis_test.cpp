@@ -1,0 +1,282 @@
+#include "shearcell/analysis/run_analysis.h"
+
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "model_distribution.h"
+#include "shearcell/analysis/strain_chunks.h"
+#include "synthetic_run.h"
+
+namespace shearcell::analysis {
+namespace {
+
+using testing::ModelDistribution;
+using testing::synthetic_records;
+using testing::SyntheticSeries;
+
+ObservableRecord compress_record() {
+  ObservableRecord r;
+  r.stage = "compress";
+  r.strain = 0;
+  r.q_over_p = 0.01;
+  return r;
+}
+
+/// q/p rises as 3 x strain up to 0.1, then stays at 0.3; e, p, q flat from 0.15.
+std::vector<ObservableRecord> hardening_run(std::uint64_t seed) {
+  SyntheticSeries s{[](double x) { return x < 0.15 ? 0.25 - 0.05 * x / 0.15 : 0.2; },
+                    [](double) { return 1.0; },
+                    [](double x) { return x < 0.1 ? 0.01 + 2.9 * x : 0.3; }, 0.002, 0.5};
+  return synthetic_records(s, 600, 1.0, seed);
+}
+
+TEST(RunAnalysis, EmptyAnalysisIsValidJson) {
+  RunAnalysis a;
+  EXPECT_EQ(a.sheared_strain(), 0.0);
+  const AnalysisSummary s = a.finish();
+  EXPECT_FALSE(s.window.reached);
+  EXPECT_EQ(s.window.reason, "no shear records yet");
+  const nlohmann::json j = to_json(s);
+  EXPECT_EQ(j.dump().find("nan"), std::string::npos);
+  EXPECT_EQ(j.dump().find("inf"), std::string::npos);
+  EXPECT_TRUE(j["transient_hardness"].is_null());
+  EXPECT_TRUE(j["distributions"]["normal_force"]["alpha"].is_null());
+  EXPECT_EQ(j["critical_state"]["reached"], false);
+  EXPECT_TRUE(j["averages"].is_object());
+  EXPECT_TRUE(j["velocity_profile"]["y_over_l"].is_array());
+}
+
+TEST(RunAnalysis, CriticalStateAveragesAndTransientHardness) {
+  RunAnalysis a;
+  a.add_record(compress_record());
+  const auto records = hardening_run(4);
+  for (const auto& r : records) a.add_record(r);
+  EXPECT_DOUBLE_EQ(a.sheared_strain(), 1.0);
+  const AnalysisSummary s = a.finish();
+  ASSERT_TRUE(s.window.reached) << s.window.reason;
+  EXPECT_NEAR(s.window.strain_begin, 0.15, 0.06);
+  ASSERT_EQ(s.averages.size(), averaged_observables().size());
+  const Estimate& qp = s.averages.at("q_over_p");
+  EXPECT_NEAR(qp.mean, 0.3, qp.error + 1e-4);
+  EXPECT_GT(qp.error, 0.0);
+  EXPECT_EQ(qp.samples, s.window.records);
+  EXPECT_NEAR(s.averages.at("void_ratio").mean, 0.2, s.averages.at("void_ratio").error);
+  EXPECT_NEAR(s.transient_hardness, 2.9, 0.15);
+  EXPECT_NEAR(s.peak_q_over_p, 0.3, 0.01);
+  const nlohmann::json j = to_json(s);
+  EXPECT_EQ(j["averages"]["q_over_p"]["samples"], qp.samples);
+  EXPECT_EQ(j["critical_state"]["reached"], true);
+  EXPECT_FALSE(j.contains("transient_reason"));
+}
+
+TEST(RunAnalysis, HardnessOverTheFirstPartOfTheRise) {
+  // q/p = 0.3 (1 - exp(-strain / 0.05)): the initial slope is 6, the secant to the peak
+  // much less; fitting only the first 20% of the rise gets close to the initial slope.
+  AnalysisOptions o;
+  o.hardness_rise_fraction = 0.2;
+  RunAnalysis a(o);
+  ObservableRecord start = compress_record();
+  start.q_over_p = 0;
+  a.add_record(start);
+  SyntheticSeries s{[](double) { return 0.2; }, [](double) { return 1.0; },
+                    [](double x) { return 0.3 * (1 - std::exp(-x / 0.05)); }, 0.0005, 0.0};
+  for (const auto& r : synthetic_records(s, 1000, 1.0, 8)) a.add_record(r);
+  const AnalysisSummary sum = a.finish();
+  EXPECT_GT(sum.transient_hardness, 5.0);
+  EXPECT_LT(sum.transient_hardness, 6.1);
+
+  RunAnalysis to_peak;
+  to_peak.add_record(start);
+  for (const auto& r : synthetic_records(s, 1000, 1.0, 8)) to_peak.add_record(r);
+  EXPECT_LT(to_peak.finish().transient_hardness, 3.0);
+}
+
+TEST(RunAnalysis, ForceDistributionsOverTheCriticalState) {
+  RunAnalysis a;
+  SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                       [](double) { return 0.3; }, 0.002, 0.3};
+  const auto records = synthetic_records(flat, 40, 0.5, 2);
+  const ModelDistribution model = ModelDistribution::with_unit_mean(-0.16);  // beta 1.243
+  std::mt19937_64 rng(77);
+  for (const auto& r : records) {
+    a.add_record(r);
+    std::vector<ContactForce> contacts(5000);
+    for (auto& c : contacts) {
+      c.normal_force = 3.0 * model.sample(rng);  // the scale is divided out
+      c.tangential_force = (rng() % 2 ? 1.0 : -1.0) * 0.4 * model.sample(rng);
+      c.rolling_torque = 0;  // no rolling resistance: no distribution, with a reason
+    }
+    a.add_contact_forces(r, contacts);
+  }
+  ObservableRecord relax = records.back();
+  relax.stage = "relax";
+  a.add_contact_forces(relax, std::vector<ContactForce>(10, ContactForce{0, 1, 1e6, 0, 0, 0}));
+  const AnalysisSummary s = a.finish();
+  ASSERT_TRUE(s.window.reached) << s.window.reason;
+  const Distribution& n = s.normal_force;
+  EXPECT_EQ(n.over, "critical_state");
+  EXPECT_EQ(n.records, s.window.records);
+  EXPECT_EQ(n.samples, 5000 * s.window.records);
+  EXPECT_NEAR(n.alpha, model.alpha, 3 * n.alpha_error + 0.01);
+  EXPECT_NEAR(n.beta, model.beta, 3 * n.beta_error + 0.02);
+  EXPECT_LT(n.alpha_error, 0.03);
+  EXPECT_NEAR(s.tangential_force.alpha, model.alpha, 3 * s.tangential_force.alpha_error + 0.01);
+  EXPECT_NEAR(s.tangential_force.beta, model.beta, 3 * s.tangential_force.beta_error + 0.02);
+  EXPECT_EQ(s.rolling_torque.samples, 0);
+  EXPECT_FALSE(s.rolling_torque.reason.empty());
+  const std::string dump = to_json(s).dump();
+  EXPECT_EQ(dump.find("nan"), std::string::npos);
+}
+
+/// A wall cell of height 10 moving at V = 2: free discs follow vx = V y/L plus noise;
+/// the wall discs (which move at V or 0) must not enter the profile.
+void add_wall_frame(RunAnalysis& a, const ObservableRecord& r, std::mt19937_64& rng, double slope) {
+  DiscState d;
+  CellState cell;
+  cell.bottom_y = 1.0;
+  cell.top_y = 11.0;
+  cell.top_vx = 2.0;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 0.05);
+  for (int k = 0; k < 400; ++k) {
+    const double yl = u(rng);
+    const std::size_t i = d.add(0.0, cell.bottom_y + 10.0 * yl, 0.5, 1.0, DiscKind::free);
+    d.vx[i] = 2.0 * (slope * yl + g(rng));
+  }
+  for (int k = 0; k < 20; ++k) {
+    d.vx[d.add(k, cell.top_y, 0.5, 1.0, DiscKind::top_wall)] = 2.0;
+    d.add(k, cell.bottom_y, 0.5, 1.0, DiscKind::bottom_wall);
+  }
+  const Frame f{0, r.step, r.time, d, cell, nullptr};
+  a.add_frame(f, r);
+}
+
+TEST(RunAnalysis, VelocityProfileOfALinearShearFlow) {
+  RunAnalysis a;
+  SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                       [](double) { return 0.3; }, 0.002, 0.0};
+  const auto records = synthetic_records(flat, 100, 1.0, 3);
+  std::mt19937_64 rng(5);
+  ObservableRecord compress = compress_record();
+  add_wall_frame(a, compress, rng, 5.0);  // not a shear frame: ignored
+  for (const auto& r : records) {
+    a.add_record(r);
+    if (r.step % 5 == 0) add_wall_frame(a, r, rng, 1.0);
+  }
+  const AnalysisSummary s = a.finish();
+  ASSERT_TRUE(s.window.reached) << s.window.reason;
+  const VelocityProfile& v = s.velocity_profile;
+  EXPECT_EQ(v.over, "critical_state");
+  EXPECT_EQ(v.frames, 20);
+  ASSERT_EQ(v.y_over_l.size(), 20u);
+  for (std::size_t k = 0; k < v.y_over_l.size(); ++k) {
+    EXPECT_NEAR(v.y_over_l[k], (static_cast<double>(k) + 0.5) / 20.0, 1e-12);
+    EXPECT_NEAR(v.vx_over_v[k], v.y_over_l[k], 0.02) << "bin " << k;
+  }
+}
+
+TEST(RunAnalysis, VelocityProfileLeesEdwardsAndWindowing) {
+  RunAnalysis a;
+  SyntheticSeries s{[](double) { return 0.2; },
+                    [](double x) { return x < 0.5 ? 0.5 + x : 1.0; },  // transient to 0.5
+                    [](double) { return 0.3; }, 0.002, 0.0};
+  const auto records = synthetic_records(s, 200, 1.0, 3);
+  for (const auto& r : records) {
+    a.add_record(r);
+    DiscState d;
+    CellState cell;
+    cell.lx = 10;
+    cell.ly = 8;
+    cell.shear_rate = 0.25;  // V = 2
+    for (int k = 0; k < 80; ++k) {
+      // Before the critical state the flow is plug-like (a band), after it affine.
+      const double y = 0.1 * k;
+      const std::size_t i = d.add(0.0, y, 0.5, 1.0, DiscKind::free);
+      d.vx[i] = r.strain < 0.5 ? 0.0 : 0.25 * (y - 4.0);
+    }
+    const Frame f{0, r.step, r.time, d, cell, nullptr};
+    a.add_frame(f, r);
+  }
+  const AnalysisSummary sum = a.finish();
+  ASSERT_TRUE(sum.window.reached) << sum.window.reason;
+  // A record or two of the transient's end may be in the window (p within its noise).
+  ASSERT_GE(sum.window.strain_begin, 0.48);
+  const VelocityProfile& v = sum.velocity_profile;
+  ASSERT_FALSE(v.y_over_l.empty());
+  for (std::size_t k = 0; k < v.y_over_l.size(); ++k) {
+    EXPECT_NEAR(v.vx_over_v[k], v.y_over_l[k] - 0.5, 0.03) << "bin " << k;
+  }
+}
+
+TEST(RunAnalysis, NotReachedSaysWhyAndUsesAllShear) {
+  RunAnalysis a;
+  SyntheticSeries rising{[](double) { return 0.2; }, [](double x) { return 1.0 + x; },
+                         [](double) { return 0.3; }, 0.002, 0.0};
+  for (const auto& r : synthetic_records(rising, 100, 0.5, 1)) {
+    a.add_record(r);
+    a.add_contact_forces(r, std::vector<ContactForce>(10, ContactForce{0, 1, 1.0, 0.5, 0.1, 0}));
+  }
+  const AnalysisSummary s = a.finish();
+  EXPECT_FALSE(s.window.reached);
+  EXPECT_NE(s.window.reason.find("p still rising"), std::string::npos) << s.window.reason;
+  EXPECT_TRUE(s.averages.empty());
+  EXPECT_EQ(s.normal_force.over, "all_shear");
+  EXPECT_EQ(s.normal_force.samples, 1000);
+  const nlohmann::json j = to_json(s);
+  EXPECT_EQ(j["critical_state"]["reason"], s.window.reason);
+}
+
+TEST(RunAnalysis, MemoryIsBoundedByTheChunkCount) {
+  AnalysisOptions o;
+  o.max_chunks = 8;
+  RunAnalysis a(o);
+  SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                       [](double) { return 0.3; }, 0.002, 0.0};
+  const auto records = synthetic_records(flat, 1000, 1.0, 1);
+  for (const auto& r : records) {
+    a.add_record(r);
+    a.add_contact_forces(r, std::vector<ContactForce>(3, ContactForce{0, 1, 1.0, 0.5, 0.1, 0}));
+  }
+  const AnalysisSummary s = a.finish();
+  ASSERT_TRUE(s.window.reached);
+  // Chunks of 128+ records: the window's start is resolved to a chunk, so fewer (never
+  // more) records than the window's are merged, and at least the chunks fully inside.
+  EXPECT_LE(s.normal_force.records, s.window.records);
+  EXPECT_GE(s.normal_force.records, s.window.records - 2 * 1000 / 8);
+}
+
+TEST(StrainChunks, CoarsensPairwiseAndKeepsEverything) {
+  struct Sum {
+    int v = 0;
+    void merge(const Sum& o) { v += o.v; }
+  };
+  StrainChunks<Sum> c(4);
+  for (int k = 0; k < 10; ++k) c.add(0.1 * k, Sum{1});
+  EXPECT_LE(c.size(), 4u);
+  EXPECT_EQ(c.merged_from(-1.0, Sum{}).v, 10);
+  EXPECT_EQ(c.items_per_chunk(), 4);
+  // Chunks start at strains 0, 0.4, 0.8: from 0.35 on, the two last are merged.
+  EXPECT_EQ(c.merged_from(0.35, Sum{}).v, 6);
+}
+
+TEST(RunAnalysis, FinishWhileFeedingFromAnotherThread) {
+  RunAnalysis a;
+  SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                       [](double) { return 0.3; }, 0.002, 0.3};
+  const auto records = synthetic_records(flat, 2000, 1.0, 1);
+  std::thread feeder([&] {
+    for (const auto& r : records) {
+      a.add_record(r);
+      a.add_contact_forces(r, std::vector<ContactForce>(4, ContactForce{0, 1, 1.0, 0.5, 0.1, 0}));
+    }
+  });
+  for (int k = 0; k < 20; ++k) (void)to_json(a.finish()).dump();
+  feeder.join();
+  EXPECT_TRUE(a.finish().window.reached);
+}
+
+}  // namespace
+}  // namespace shearcell::analysis
