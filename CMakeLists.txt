@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SHEARCELL_WERROR "Treat warnings as errors" OFF)
+option(SHEARCELL_WITH_SERVER "Build shearcelld and its tests" ON)
 set(SHEARCELL_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined or thread")
 
 # Our own targets get the strict warnings; third-party headers come in as SYSTEM includes.
@@ -41,7 +42,9 @@ endif()
 set(SHEARCELL_VERSION_STRING "${PROJECT_VERSION}+${SHEARCELL_GIT}")
 
 add_subdirectory(core)
-add_subdirectory(server)
+if(SHEARCELL_WITH_SERVER)
+  add_subdirectory(server)
+endif()
 add_subdirectory(bench)
 
 enable_testing()

@@ -52,10 +52,9 @@ void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   std::fill(d.fy.begin(), d.fy.end(), 0.0);
   std::fill(d.torque.begin(), d.torque.end(), 0.0);
   std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
-  if constexpr (Mode == PassMode::record) {
-    tally.contacts_of.assign(n, 0);
-    tally.forces.clear();
-  }
+  // Every sum starts afresh; the per-contact buffers keep their capacity.
+  tally.clear();
+  if constexpr (Mode == PassMode::record) tally.contacts_of.assign(n, 0);
   double max_ratio = 0;
   std::int32_t worst_i = -1, worst_j = -1;
 

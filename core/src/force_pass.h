@@ -47,6 +47,15 @@ struct PassTally {
   std::int64_t free_free = 0, free_wall = 0, sliding = 0;
   std::vector<std::int32_t> contacts_of;  ///< contacts per disc
   std::vector<ContactForce> forces;
+
+  void clear() { *this = PassTally{std::move(contacts_of), std::move(forces)}; }
+  PassTally() = default;
+
+ private:
+  PassTally(std::vector<std::int32_t>&& c, std::vector<ContactForce>&& f)
+      : contacts_of(std::move(c)), forces(std::move(f)) {
+    forces.clear();
+  }
 };
 
 using ForcePassFn = void (*)(DiscState&, NeighborList&, const CellGeometry&, const LawParameters&,

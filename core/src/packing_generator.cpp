@@ -146,7 +146,6 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
     for (int k = 0; k < wall_count; ++k) {
       const double x0 = (k + 0.5) * 2 * rw;
       const auto i = out.discs.add(x0, out.cell.top_y, rw, density, DiscKind::top_wall);
-      out.top_wall_x0.push_back(x0);
       top_mass += out.discs.mass[i];
     }
     out.cell.top_mass = boundary.wall_mass.value_or(top_mass);

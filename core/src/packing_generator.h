@@ -16,7 +16,6 @@ namespace shearcell {
 struct GeneratedPacking {
   DiscState discs;
   CellState cell;
-  std::vector<double> top_wall_x0;  ///< reference x of each top-wall disc (top_x = 0)
   std::optional<Failure> failure;
 };
 

@@ -32,6 +32,10 @@ using Clock = std::chrono::steady_clock;
 constexpr double kCompressionRatePerContactTime = 1e-3;
 /// How often (in steps) the stop criteria of compress and relax are evaluated.
 constexpr std::int64_t kCriteriaEvery = 50;
+/// Compression under pressure control ends after this many consecutive passed checks.
+constexpr std::int32_t kConsecutiveChecks = 4;
+/// Relative pressure tolerance of a compress stage whose `until` names none.
+constexpr double kDefaultPressureTolerance = 0.05;
 /// Default output interval when the scene gives none.
 constexpr double kDefaultObservablesSteps = 1000;
 
@@ -54,7 +58,6 @@ struct Simulation::Impl {
   RandomStream random;
   RunInfo info;
   std::optional<Failure> setup_failure;
-  std::vector<double> top_wall_x0;
   std::vector<std::size_t> top_wall;  ///< rows of the top wall discs
 
   double dt = 0, t_c = 0, skin = 0;
@@ -165,7 +168,6 @@ struct Simulation::Impl {
     }
     d = std::move(packing.discs);
     cell = packing.cell;
-    top_wall_x0 = std::move(packing.top_wall_x0);
     finish_setup(true);
     if (setup_failure) return;
     configure_stage();
@@ -175,7 +177,6 @@ struct Simulation::Impl {
   void start_from_packing(const Snapshot& packing, bool fresh_springs) {
     d = packing.discs;
     cell = packing.cell;
-    capture_top_wall_reference();
     finish_setup(true);
     if (setup_failure) return;
     if (!fresh_springs) list.import_springs(packing.springs);
@@ -190,18 +191,10 @@ struct Simulation::Impl {
     dt = s.dt;
     t_c = s.t_c;
     random.restore(s.rng_state);
-    capture_top_wall_reference();
     finish_setup(false);
     if (setup_failure) return;
     list.import_springs(s.springs);
     configure_stage();  // forces, torques and blocked flags come from the snapshot
-  }
-
-  /// Wall disc x positions follow top_x; recover their reference from the current state.
-  void capture_top_wall_reference() {
-    top_wall_x0.clear();
-    for (std::size_t i = 0; i < d.size(); ++i)
-      if (d.kind[i] == DiscKind::top_wall) top_wall_x0.push_back(d.x[i] - cell.top_x);
   }
 
   void initial_force_pass() {
@@ -240,9 +233,9 @@ struct Simulation::Impl {
         (laws.has_rolling ? "+rolling" : "") + (laws.has_threshold ? "+threshold" : "");
     const bool pressure = confining() > 0 && !walls();
     const StageKind kind = st ? st->kind : StageKind::run;
-    barostat_x = pressure && kind == StageKind::compress && cursor.compress_phase == 1;
+    barostat_x = pressure && kind == StageKind::compress && cursor.compress_phase >= 1;
     barostat_y = pressure && (kind == StageKind::shear || kind == StageKind::relax ||
-                              (kind == StageKind::compress && cursor.compress_phase == 1));
+                              (kind == StageKind::compress && cursor.compress_phase >= 1));
     shear_target_rate = st && kind == StageKind::shear ? stage_shear_rate(*st) : 0.0;
   }
 
@@ -290,28 +283,46 @@ struct Simulation::Impl {
         return st.time && cursor.stage_time >= *st.time * (1 - 1e-12);
       case StageKind::relax:
         if (st.steps && cursor.stage_step >= *st.steps) return true;
-        return criteria_hold(st);
+        return cursor.stage_step % kCriteriaEvery == 0 && criteria_met(st);
       case StageKind::compress:
-        return target_reached(st) && criteria_hold(st);
+        return compression_done(st);
     }
     return true;
+  }
+
+  bool pressure_target(const Stage& st) const {
+    return !st.solid_fraction && !scene.boundary.solid_fraction;
   }
 
   bool target_reached(const Stage& st) const {
     if (st.solid_fraction) return current_solid_fraction() >= *st.solid_fraction * (1 - 1e-9);
     if (scene.boundary.solid_fraction)
       return current_solid_fraction() >= *scene.boundary.solid_fraction * (1 - 1e-9);
-    return cursor.compress_phase == 1;
+    return cursor.compress_phase >= 1;
   }
 
-  bool criteria_hold(const Stage& st) {
-    if (cursor.stage_step % kCriteriaEvery != 0) return false;
+  /// Compress ends once the target is reached and the criteria hold. Under pressure control
+  /// they must hold on kConsecutiveChecks checks in a row (compress_phase - 1 counts them),
+  /// so a momentary pressure spike in a loose packing does not end it.
+  bool compression_done(const Stage& st) {
+    if (!target_reached(st) || cursor.stage_step % kCriteriaEvery != 0) return false;
+    if (!criteria_met(st)) {
+      if (pressure_target(st)) cursor.compress_phase = 1;
+      return false;
+    }
+    if (!pressure_target(st)) return true;
+    return ++cursor.compress_phase > kConsecutiveChecks;
+  }
+
+  bool criteria_met(const Stage& st) const {
     const auto& u = st.until;
-    if (!u.kinetic_energy_per_disc && !u.pressure_tolerance) return st.kind == StageKind::compress;
     if (u.kinetic_energy_per_disc && kinetic_energy_per_disc() > *u.kinetic_energy_per_disc)
       return false;
-    if (u.pressure_tolerance && confining() > 0 &&
-        std::abs(held_pressure() - confining()) > *u.pressure_tolerance * confining())
+    double tolerance = u.pressure_tolerance.value_or(0);
+    if (st.kind == StageKind::compress && pressure_target(st) && !u.pressure_tolerance)
+      tolerance = kDefaultPressureTolerance;
+    if (tolerance > 0 && confining() > 0 &&
+        std::abs(held_pressure() - confining()) > tolerance * confining())
       return false;
     return true;
   }
@@ -349,12 +360,21 @@ struct Simulation::Impl {
 
   /// Compress phase 0: shrink towards the target at a fixed strain rate.
   void compress_at_rate(const Stage& st) {
-    const double rate = kCompressionRatePerContactTime / (t_c > 0 ? t_c : 50 * dt);
+    double rate = kCompressionRatePerContactTime / (t_c > 0 ? t_c : 50 * dt);
+    if (pressure_target(st) && confining() > 0) {
+      // Slow down as the load builds up, so the packing is not driven past its target.
+      const double load = walls() ? cell.stress_yy : 0.5 * (cell.stress_xx + cell.stress_yy);
+      rate *= std::clamp(1 - load / confining(), 0.05, 1.0);
+    }
     const double factor = std::exp(-rate * dt);
     if (walls()) {
-      // Lower the top wall at a fixed speed until the grains carry the confining load.
+      // Lower the top wall and move the grains with it affinely (like a deforming cell),
+      // so that closing the gap gives no grain an impact speed.
       const double gap = cell.top_y - cell.bottom_y;
-      cell.top_vy = -(1 - factor) * gap / dt;
+      for (std::size_t i = 0; i < d.size(); ++i)
+        if (d.kind[i] == DiscKind::free) d.y[i] = cell.bottom_y + (d.y[i] - cell.bottom_y) * factor;
+      cell.top_vy = -(1 - factor) * gap / dt;  // move_walls() applies it to the wall
+      box_motion += (1 - factor) * gap;
       return;
     }
     double target_area = 0;
@@ -409,10 +429,11 @@ struct Simulation::Impl {
     if (!walls()) return;
     cell.top_y += cell.top_vy * dt;
     cell.top_x += cell.top_vx * dt;
-    for (std::size_t k = 0; k < top_wall.size(); ++k) {
-      const std::size_t i = top_wall[k];
-      double x = top_wall_x0[k] + cell.top_x;
-      x -= cell.lx * std::floor(x / cell.lx);
+    // Wall discs advance incrementally (not from a reference position), so a state restored
+    // from a snapshot moves exactly as the original did.
+    for (const std::size_t i : top_wall) {
+      double x = d.x[i] + cell.top_vx * dt;
+      if (x >= cell.lx || x < 0) x -= cell.lx * std::floor(x / cell.lx);
       disp_x[i] += cell.top_vx * dt;
       disp_y[i] += cell.top_vy * dt;
       max_disp2 = std::max(max_disp2, disp_x[i] * disp_x[i] + disp_y[i] * disp_y[i]);
@@ -586,7 +607,9 @@ struct Simulation::Impl {
       return instability_nonfinite();
     if (tally.max_overlap_ratio > scene.integration.max_overlap) return instability_overlap();
     if (compressing && compress_target_met(*st)) {
+      // Hand over to pressure control at rest, so the closing speed does not overshoot.
       cursor.compress_phase = 1;
+      cell.top_vy = 0;
       configure_stage();
     }
     return std::nullopt;
@@ -594,7 +617,8 @@ struct Simulation::Impl {
 
   bool compress_target_met(const Stage& st) const {
     if (st.solid_fraction || scene.boundary.solid_fraction) return target_reached(st);
-    if (walls()) return cell.wall_fy / cell.lx >= confining();
+    // The bulk stress, not the wall force: a grain caught by the closing wall must not count.
+    if (walls()) return cell.stress_yy >= confining();
     return 0.5 * (cell.stress_xx + cell.stress_yy) >= confining();
   }
 

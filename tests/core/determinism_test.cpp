@@ -1,0 +1,120 @@
+// Reproducibility: the same seed gives a bit-identical state, and a run resumed from a
+// snapshot ends bit-identical to the uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <optional>
+
+#include "scene_factory.h"
+#include "shearcell/simulation.h"
+
+namespace shearcell {
+namespace {
+
+Scene generated_scene(BoundaryType type, std::uint64_t seed) {
+  Scene s;
+  s.seed = seed;
+  s.particles.count = 64;
+  s.particles.radius = {RadiusDistribution::uniform_mass, 0.25, 1.0};
+  s.boundary.type = type;
+  s.boundary.confining_pressure = 1.0;
+  s.contact = testing::hertz(1e4, 50);
+  s.contact.tangential = testing::spring(8e3, 25, 0.4, 0.32);
+  s.contact.rolling = testing::spring(2e3, 10, 0.1, 0.08);
+  s.contact.rotation_threshold = RotationThreshold{0.1};
+  Stage compress;
+  compress.kind = StageKind::compress;
+  compress.until.kinetic_energy_per_disc = 1e-3;
+  compress.max_steps = 200000;
+  Stage shear;
+  shear.kind = StageKind::shear;
+  shear.inertial_number = 1e-2;
+  shear.steps = 1500;
+  s.protocol = {compress, shear};
+  s.integration.dt_fraction = 0.02;
+  s.output.observables_every = Interval{IntervalUnit::steps, 250};
+  return s;
+}
+
+std::uint64_t final_hash(const Scene& scene) {
+  Simulation sim(scene);
+  EXPECT_FALSE(sim.setup_failure());
+  RunObserver none;
+  CancelToken cancel;
+  const RunResult r = sim.run(none, cancel);
+  EXPECT_EQ(r.status, RunStatus::succeeded) << (r.failure ? r.failure->message : "");
+  return sim.state_hash();
+}
+
+TEST(Determinism, SameSeedSameStateDifferentSeedDifferentState) {
+  for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
+    const auto a = final_hash(generated_scene(type, 42));
+    const auto b = final_hash(generated_scene(type, 42));
+    const auto c = final_hash(generated_scene(type, 43));
+    EXPECT_EQ(a, b) << to_string(type);
+    EXPECT_NE(a, c) << to_string(type);
+  }
+}
+
+/// Keeps the checkpoint nearest to a given step.
+class CheckpointAt : public RunObserver {
+ public:
+  explicit CheckpointAt(std::int64_t step) : step_(step) {}
+  void on_checkpoint(const Snapshot& s) override {
+    if (!kept && s.cursor.step >= step_) kept = s;
+  }
+  std::optional<Snapshot> kept;
+
+ private:
+  std::int64_t step_;
+};
+
+TEST(Determinism, ResumedRunEndsBitIdentical) {
+  for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
+    Scene scene = generated_scene(type, 7);
+    scene.output.checkpoint_every = Interval{IntervalUnit::steps, 400};
+    Simulation whole(scene);
+    CheckpointAt probe(0);
+    // take a checkpoint inside the shear stage, after the compression
+    RunObserver none;
+    CancelToken cancel;
+    class Keeper : public RunObserver {
+     public:
+      void on_checkpoint(const Snapshot& s) override {
+        if (s.cursor.stage_index == 1 && s.cursor.stage_step > 500 && !kept) kept = s;
+      }
+      std::optional<Snapshot> kept;
+    } keeper;
+    ASSERT_EQ(whole.run(keeper, cancel).status, RunStatus::succeeded);
+    ASSERT_TRUE(keeper.kept) << "no checkpoint in the shear stage";
+    auto resumed = Simulation::resume(scene, *keeper.kept);
+    ASSERT_FALSE(resumed->setup_failure());
+    ASSERT_EQ(resumed->run(none, cancel).status, RunStatus::succeeded);
+    EXPECT_EQ(resumed->cursor().step, whole.cursor().step);
+    EXPECT_EQ(resumed->state_hash(), whole.state_hash()) << to_string(type);
+  }
+}
+
+TEST(Determinism, CancelStopsCleanlyWithACheckpoint) {
+  Scene scene = generated_scene(BoundaryType::lees_edwards, 3);
+  Simulation sim(scene);
+  class CancelAfter : public RunObserver {
+   public:
+    explicit CancelAfter(CancelToken& t) : token(t) {}
+    void on_observables(const ObservableRecord& r) override {
+      if (r.stage == "shear") token.request();
+    }
+    void on_checkpoint(const Snapshot& s) override { last = s; }
+    CancelToken& token;
+    std::optional<Snapshot> last;
+  };
+  CancelToken cancel;
+  CancelAfter obs(cancel);
+  const RunResult r = sim.run(obs, cancel);
+  EXPECT_EQ(r.status, RunStatus::cancelled);
+  ASSERT_TRUE(obs.last);
+  EXPECT_EQ(obs.last->cursor.step, sim.cursor().step);
+  EXPECT_EQ(obs.last->cursor.stage_index, 1);
+}
+
+}  // namespace
+}  // namespace shearcell
