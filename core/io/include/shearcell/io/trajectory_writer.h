@@ -27,6 +27,11 @@ struct TrajectoryHeader {
   BoundaryType boundary = BoundaryType::periodic;
   std::string code_version;  ///< SHEARCELL_VERSION_STRING
   std::string build_flags;
+  /// The cell never changes size (a listed periodic box, no compression, no pressure):
+  /// box/edges is then one [2] dataset instead of a time-dependent element.
+  bool box_fixed = false;
+  int deflate_level = 1;  ///< 1-4: shuffle + deflate of the per-disc and contact datasets
+  std::string author;     ///< /h5md/author name; "" = the user running the process
 };
 
 class TrajectoryWriter {
@@ -50,7 +55,11 @@ class TrajectoryWriter {
   void flush();
   void close();
 
+  std::int64_t frames_written() const;
+  std::int64_t observables_written() const;
+
  private:
+  TrajectoryWriter();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,129 @@
+#include "shearcell/io/run_recorder.h"
+
+#include "shearcell/io/checkpoint_file.h"
+#include "shearcell/io/trajectory_writer.h"
+
+#ifndef SHEARCELL_VERSION_STRING
+#define SHEARCELL_VERSION_STRING "unknown"
+#endif
+#ifndef SHEARCELL_BUILD_FLAGS
+#define SHEARCELL_BUILD_FLAGS ""
+#endif
+
+namespace shearcell::io {
+namespace {
+
+// The cell keeps its size only when the scene gives the box and nothing drives it: no
+// compression stage and no confining pressure (walls always move).
+bool box_is_fixed(const Scene& scene) {
+  const Boundary& b = scene.boundary;
+  if (b.type == BoundaryType::walls || !b.box || b.confining_pressure) return false;
+  for (const Stage& s : scene.protocol) {
+    if (s.kind == StageKind::compress) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+struct RunRecorder::Impl {
+  const Scene& scene;
+  RecorderOptions options;
+  RunObserver* downstream;
+  analysis::RunAnalysis* analysis;
+  std::unique_ptr<TrajectoryWriter> writer;
+  std::optional<ObservableRecord> last_record;
+};
+
+RunRecorder::RunRecorder(const Scene& scene, RecorderOptions options, RunObserver* downstream,
+                         analysis::RunAnalysis* analysis)
+    : impl_(std::make_unique<Impl>(Impl{scene, std::move(options), downstream, analysis, {}, {}})) {
+}
+
+RunRecorder::~RunRecorder() {
+  try {
+    finish();
+  } catch (const IoError&) {
+    // Reported by finish() to callers that call it; a destructor must not throw.
+  }
+}
+
+void RunRecorder::on_start(const RunInfo& info) {
+  Impl& m = *impl_;
+  const std::string& path = m.options.trajectory_path;
+  if (!path.empty()) {
+    if (m.options.resume_from) {
+      const RunCursor& c = *m.options.resume_from;
+      // The analysis starts empty in this process: give it the records logged before the
+      // checkpoint, read back before the writer reopens the file.
+      if (m.analysis && c.observables_written > 0) {
+        for (ObservableRecord r : read_trajectory_observables(path, c.observables_written)) {
+          const auto k = static_cast<std::size_t>(r.stage_index);
+          if (k < m.scene.protocol.size()) r.stage = to_string(m.scene.protocol[k].kind);
+          m.analysis->add_record(r);
+          m.last_record = r;
+        }
+      }
+      m.writer = TrajectoryWriter::reopen_for_resume(path, c.frames_written, c.observables_written);
+    } else {
+      TrajectoryHeader h;
+      h.scene_json = m.options.scene_json;
+      h.seed = m.scene.seed;
+      h.info = info;
+      h.fields = m.scene.output.fields;
+      h.boundary = m.scene.boundary.type;
+      h.code_version = SHEARCELL_VERSION_STRING;
+      h.build_flags = SHEARCELL_BUILD_FLAGS;
+      h.box_fixed = box_is_fixed(m.scene);
+      m.writer = std::make_unique<TrajectoryWriter>(path, h);
+    }
+  }
+  if (m.downstream) m.downstream->on_start(info);
+}
+
+void RunRecorder::on_progress(const Progress& progress) {
+  if (impl_->downstream) impl_->downstream->on_progress(progress);
+}
+
+void RunRecorder::on_observables(const ObservableRecord& record) {
+  Impl& m = *impl_;
+  if (m.writer) m.writer->write_observables(record);
+  if (m.analysis) m.analysis->add_record(record);
+  m.last_record = record;
+  if (m.downstream) m.downstream->on_observables(record);
+}
+
+void RunRecorder::on_frame(const Frame& frame) {
+  Impl& m = *impl_;
+  if (m.writer) m.writer->write_frame(frame);
+  // The analysis keeps only shear-stage frames (it checks the record's stage).
+  if (m.analysis && m.last_record) m.analysis->add_frame(frame, *m.last_record);
+  if (m.downstream) m.downstream->on_frame(frame);
+}
+
+void RunRecorder::on_checkpoint(const Snapshot& snapshot) {
+  Impl& m = *impl_;
+  // Trajectory first: a checkpoint must never count frames or records the file lacks,
+  // or a resume after a crash would leave a hole.
+  if (m.writer) m.writer->flush();
+  if (!m.options.checkpoint_path.empty()) {
+    write_checkpoint(m.options.checkpoint_path, snapshot, m.options.scene_json);
+  }
+  if (m.downstream) m.downstream->on_checkpoint(snapshot);
+}
+
+void RunRecorder::on_contact_forces(const ObservableRecord& record,
+                                    const std::vector<ContactForce>& forces) {
+  Impl& m = *impl_;
+  if (m.analysis) m.analysis->add_contact_forces(record, forces);
+  if (m.downstream) m.downstream->on_contact_forces(record, forces);
+}
+
+void RunRecorder::finish() {
+  Impl& m = *impl_;
+  if (!m.writer) return;
+  auto writer = std::move(m.writer);
+  writer->close();
+}
+
+}  // namespace shearcell::io
