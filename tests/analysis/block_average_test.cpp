@@ -37,7 +37,7 @@ double ar1_sem(std::size_t n, double phi) {
 TEST(BlockAverage, Ar1StandardErrorMatchesTheAnalyticValue) {
   const std::size_t n = 1 << 16;
   const double phi = 0.9;
-  const double exact = ar1_sem(n, phi);  // ~0.0170, 4.36 x the naive value
+  const double exact = ar1_sem(n, phi);  // 0.0391, 4.36 x the naive value
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
     const auto x = ar1(n, phi, seed);
     const BlockAverage b = block_average(x);

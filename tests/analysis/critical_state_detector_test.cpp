@@ -78,12 +78,14 @@ TEST(CriticalStateDetector, NoisyPlateauIsReachedAndItsMeanIsRight) {
   SyntheticSeries s{flat_e, flat_p, flat_q, 0.02, 0.8};  // strongly correlated noise
   int reached = 0;
   int covered = 0;
+  int early = 0;
   const int seeds = 20;
   for (int seed = 0; seed < seeds; ++seed) {
     const auto rec = synthetic_records(s, 600, 1.0, 100 + static_cast<std::uint64_t>(seed));
     const CriticalStateWindow w = detect_critical_state(rec, 1.0);
     if (!w.reached) continue;
     ++reached;
+    early += w.strain_begin < 0.1;
     std::vector<double> p;
     for (auto k = static_cast<std::size_t>(w.begin_index); k < rec.size(); ++k)
       p.push_back(rec[k].p);
@@ -92,6 +94,9 @@ TEST(CriticalStateDetector, NoisyPlateauIsReachedAndItsMeanIsRight) {
   }
   EXPECT_GE(reached, seeds - 2);    // a 3-sigma test on 3 series rarely calls noise a trend
   EXPECT_GE(covered, reached - 1);  // the 3-SEM bar covers the truth
+  // Flat from the start, so the window should start at once; 17 of 20 seeds do. Ignoring
+  // the correlation of the noise (tau ~ 9 here) calls noise a trend and leaves only ~10.
+  EXPECT_GE(early, 15);
 }
 
 TEST(CriticalStateDetector, ShortRunsSayWhy) {

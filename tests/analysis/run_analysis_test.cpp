@@ -147,8 +147,10 @@ void add_wall_frame(RunAnalysis& a, const ObservableRecord& r, std::mt19937_64& 
     d.vx[i] = 2.0 * (slope * yl + g(rng));
   }
   for (int k = 0; k < 20; ++k) {
-    d.vx[d.add(k, cell.top_y, 0.5, 1.0, DiscKind::top_wall)] = 2.0;
-    d.add(k, cell.bottom_y, 0.5, 1.0, DiscKind::bottom_wall);
+    // Wall discs sit on the profile's end points; their velocities are made absurd so
+    // that counting them would show.
+    d.vx[d.add(k, cell.top_y, 0.5, 1.0, DiscKind::top_wall)] = -5.0;
+    d.vx[d.add(k, cell.bottom_y, 0.5, 1.0, DiscKind::bottom_wall)] = 5.0;
   }
   const Frame f{0, r.step, r.time, d, cell, nullptr};
   a.add_frame(f, r);
