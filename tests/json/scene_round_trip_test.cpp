@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "scene_equality.h"
 #include "scene_fixtures.h"
 
 namespace shearcell::json::testing {
@@ -28,16 +29,28 @@ TEST(SceneRoundTrip, WrittenSceneParsesToTheSameScene) {
     const Scene first = scene_of(doc);
     const json written = to_json(first);
     const Scene second = scene_of(written);
-    // The writer covers every field of Scene, so equal documents mean equal scenes.
+    EXPECT_EQ(first_difference(first, second), "");
     EXPECT_EQ(to_json(second), written);
-    EXPECT_EQ(second.seed, first.seed);
-    EXPECT_EQ(second.protocol.size(), first.protocol.size());
-    EXPECT_EQ(second.particles.discs.size(), first.particles.discs.size());
     // And through text, as a trajectory stores it.
     const auto reparsed = parse_scene(written.dump());
     ASSERT_TRUE(reparsed.scene.has_value()) << describe(reparsed.errors);
-    EXPECT_EQ(to_json(*reparsed.scene), written);
+    EXPECT_EQ(first_difference(first, *reparsed.scene), "");
   }
+}
+
+TEST(SceneRoundTrip, TheComparisonSeesAChangedField) {
+  const Scene scene = scene_of(packing_scene());
+  Scene changed = scene;
+  changed.integration.skin += 0.1;
+  EXPECT_EQ(first_difference(scene, changed), "integration");
+  changed = scene;
+  changed.protocol[2].contact->rolling->mu_dynamic = 0.01;
+  EXPECT_EQ(first_difference(scene, changed), "protocol[2].contact.rolling");
+}
+
+TEST(SceneRoundTrip, LiteralTextParses) {
+  const auto parsed = parse_scene("{}");
+  EXPECT_FALSE(parsed.errors.empty());
 }
 
 TEST(SceneRoundTrip, DefaultsAreWrittenExplicitly) {

@@ -33,6 +33,10 @@ struct ParsedScene {
 /// Parses text (malformed JSON is one error at pointer "" with the parser's position).
 ParsedScene parse_scene(const std::string& text, const SceneLimits& limits = {});
 ParsedScene parse_scene(const nlohmann::json& doc, const SceneLimits& limits = {});
+/// Text given as a literal: without this, "..." converts to both string and json.
+inline ParsedScene parse_scene(const char* text, const SceneLimits& limits = {}) {
+  return parse_scene(std::string(text), limits);
+}
 
 /// The scene with every default made explicit (what the run actually uses).
 nlohmann::json to_json(const Scene& scene);
@@ -40,7 +44,7 @@ nlohmann::json to_json(const Scene& scene);
 nlohmann::json to_json(const ObservableRecord& record);  ///< trajectory.md names
 nlohmann::json to_json(const Progress& progress);        ///< service.md progress object
 nlohmann::json to_json(const RunInfo& info);
-nlohmann::json to_json(const Failure& failure);          ///< {kind, message, step?, disc?, hint?}
+nlohmann::json to_json(const Failure& failure);  ///< {kind, message, step?, disc?, hint?}
 
 /// Non-finite doubles are never written as bare JSON: this returns false when any number in
 /// the document is NaN or infinite (callers treat that as numerical_instability).
