@@ -362,6 +362,7 @@ class SceneReader {
       boundary.barostat.mass = b.number("mass", NumberRange::positive());
       boundary.barostat.damping = b.number("damping", NumberRange::non_negative());
     }
+    boundary_names_ = {type, r.has("confining_pressure"), r.has("solid_fraction")};
     if (!type) return boundary;
 
     if (*type == BoundaryType::walls) {
@@ -449,7 +450,7 @@ class SceneReader {
     using enum StageKind;
     if (used_by("until", {compress, relax})) {
       if (const auto* until = r.field("until")) {
-        stage.until = read_until(*until, r.pointer("until"), scene.boundary);
+        stage.until = read_until(*until, r.pointer("until"));
       }
     }
     if (used_by("solid_fraction", {compress})) {
@@ -480,7 +481,7 @@ class SceneReader {
     }
     if (!kind) return stage;
 
-    const Boundary& boundary = scene.boundary;
+    const BoundaryNames& boundary = boundary_names_;
     const auto exactly_one = [&](const char* a, const char* b) {
       if (r.has(a) && r.has(b)) {
         r.error(b, std::string("give ") + a + " or " + b + ", not both");
@@ -531,7 +532,7 @@ class SceneReader {
     return stage;
   }
 
-  StopCriteria read_until(const json& value, const std::string& pointer, const Boundary& boundary) {
+  StopCriteria read_until(const json& value, const std::string& pointer) {
     ObjectReader r(value, pointer, errors_);
     StopCriteria until;
     until.kinetic_energy_per_disc = r.number("kinetic_energy_per_disc", NumberRange::positive());
@@ -539,7 +540,7 @@ class SceneReader {
     if (r.is_object() && !r.has("kinetic_energy_per_disc") && !r.has("pressure_tolerance")) {
       r.error_here("needs at least one criterion: kinetic_energy_per_disc, pressure_tolerance");
     }
-    if (r.has("pressure_tolerance") && !boundary.confining_pressure) {
+    if (r.has("pressure_tolerance") && !boundary_names_.confining_pressure) {
       r.error("pressure_tolerance", "needs boundary.confining_pressure to compare against");
     }
     return until;
@@ -578,13 +579,13 @@ class SceneReader {
 
   /// physics.md "Time step": the Hertz contact time needs h*, from a pressure, a given
   /// overlap or the largest initial speed; a packing's velocities are unknown here.
-  static bool needs_hertz_time_scale(const Scene& scene, ParticleForm form,
-                                     const Integration& integration) {
+  bool needs_hertz_time_scale(const Scene& scene, ParticleForm form,
+                              const Integration& integration) const {
     bool any_hertz = scene.contact.normal.model == NormalModel::hertz;
     for (const Stage& stage : scene.protocol) {
       if (stage.contact && stage.contact->normal.model == NormalModel::hertz) any_hertz = true;
     }
-    if (!any_hertz || integration.characteristic_overlap || scene.boundary.confining_pressure ||
+    if (!any_hertz || integration.characteristic_overlap || boundary_names_.confining_pressure ||
         form == ParticleForm::packing || form == ParticleForm::invalid) {
       return false;
     }
@@ -674,8 +675,17 @@ class SceneReader {
     return fields;
   }
 
+  /// What the boundary names, valid or not: rules of other blocks that depend on it
+  /// (a shear stage's inertial number needs a pressure) then do not repeat its errors.
+  struct BoundaryNames {
+    std::optional<BoundaryType> type;
+    bool confining_pressure = false;
+    bool solid_fraction = false;
+  };
+
   const SceneLimits& limits_;
   std::vector<FieldError> errors_;
+  BoundaryNames boundary_names_;
 };
 
 // ---------------------------------------------------------------------------------------
