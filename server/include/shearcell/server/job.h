@@ -1,0 +1,62 @@
+// One job as the service keeps it: what was submitted (fixed at creation), its mutable
+// status (under `mutex`), its event log and its own log file.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "shearcell/scene.h"
+#include "shearcell/server/durable_file.h"
+#include "shearcell/server/event_log.h"
+#include "shearcell/server/job_state.h"
+
+namespace shearcell::server {
+
+class LiveAnalysis;
+
+class Job {
+ public:
+  Job(std::string id_, std::string dir_) : id(std::move(id_)), dir(std::move(dir_)) {}
+
+  const std::string id;
+  const std::string dir;
+
+  // Fixed at creation.
+  nlohmann::json scene_doc;  ///< the scene as submitted
+  Scene scene;
+  std::map<std::string, std::string> tags;
+  std::string idempotency_key;
+  std::string body_hash;
+  std::string sweep_id;
+  std::string packing_path;  ///< from_job resolved to a checkpoint file
+  std::string created_at;
+  double created_unix = 0;
+
+  EventLog events;
+  AppendFile log_file;
+
+  mutable std::mutex mutex;
+  // Guarded by mutex.
+  JobState state = JobState::queued;
+  std::string started_at, finished_at;
+  double started_unix = 0, finished_unix = 0;
+  nlohmann::json progress;  ///< service.md progress object (null before the start)
+  nlohmann::json error;     ///< {kind, message, step?, hint?} or null
+  nlohmann::json summary;   ///< the analysis once finished, or null
+  int resumes = 0;
+  bool interrupted = false;  ///< stopped by a shutdown; resumes on the next start
+  std::shared_ptr<LiveAnalysis> analysis;
+  std::chrono::steady_clock::time_point last_progress_event{};
+
+  /// What status.json holds (caller holds mutex).
+  nlohmann::json status_locked() const;
+  /// The API view; full adds the scene and the summary (caller must not hold mutex).
+  nlohmann::json to_json(bool full) const;
+  JobState current_state() const;
+};
+
+}  // namespace shearcell::server

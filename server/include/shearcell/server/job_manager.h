@@ -1,0 +1,99 @@
+// The job registry and its state machine: validates and creates jobs, keeps them durable
+// in the JobStore, hands specs to the Executor and turns what runs report into status
+// changes and events. HTTP handlers call it; it never runs a simulation itself.
+#pragma once
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shearcell/json/scene_codec.h"
+#include "shearcell/server/api_result.h"
+#include "shearcell/server/executor.h"
+#include "shearcell/server/job.h"
+#include "shearcell/server/job_store.h"
+#include "shearcell/server/metrics.h"
+#include "shearcell/server/server_config.h"
+
+namespace shearcell::server {
+
+/// A scene checked and ready to become a job.
+struct PreparedScene {
+  nlohmann::json doc;
+  Scene scene;
+  std::string packing_path;
+};
+
+struct JobListQuery {
+  std::optional<JobState> state;
+  std::vector<std::pair<std::string, std::string>> tags;
+  std::size_t limit = 50;
+  std::string page_token;
+};
+
+class JobManager : public JobListener {
+ public:
+  JobManager(const ServerConfig& config, JobStore& store, Metrics& metrics);
+  ~JobManager() override;
+
+  /// The executor is created by the manager's owner and must outlive the manager's use.
+  void set_executor(Executor* executor) { executor_ = executor; }
+  /// Loads the store and queues/resumes what was unfinished (service.md "Durability").
+  void recover();
+  void set_draining() { draining_.store(true); }
+  bool draining() const { return draining_.load(); }
+
+  /// POST /v1/jobs with the parsed body.
+  ApiResult submit(const nlohmann::json& body, const std::string& idempotency_key);
+  /// Checks a scene document; errors carry pointers prefixed with `pointer_prefix`.
+  std::optional<Problem> prepare(const nlohmann::json& scene_doc, const std::string& pointer_prefix,
+                                 PreparedScene& out) const;
+  /// Creates a job from a prepared scene (sweeps call this); throws on store failure.
+  std::shared_ptr<Job> create(PreparedScene prepared, std::map<std::string, std::string> tags,
+                              const std::string& sweep_id, const std::string& idempotency_key,
+                              const std::string& body_hash);
+  /// Queue slots left (submissions beyond them get 503).
+  std::size_t free_slots() const;
+  Problem queue_full_problem() const;
+
+  std::shared_ptr<Job> find(const std::string& id) const;
+  ApiResult get(const std::string& id) const;
+  ApiResult list(const JobListQuery& q) const;
+  ApiResult cancel(const std::string& id);
+  ApiResult remove(const std::string& id);
+  std::map<std::string, std::int64_t> count_by_state() const;
+  /// Deletes finished jobs older than --retain-days.
+  void expire_old_jobs();
+
+  // JobListener (executor threads)
+  std::optional<Failure> admit(const std::string& id) override;
+  void on_started(const std::string& id, std::shared_ptr<LiveAnalysis> analysis) override;
+  void on_progress(const std::string& id, const nlohmann::json& progress) override;
+  void on_observables(const std::string& id, const nlohmann::json& record) override;
+  void on_log(const std::string& id, const std::string& line) override;
+  void on_finished(const std::string& id, const RunOutcome& outcome) override;
+
+  static Problem not_found(const std::string& id);
+
+ private:
+  JobSpec spec_for(const Job& job) const;
+  void transition_locked(Job& job, JobState to, nlohmann::json extra = {});
+  void append_log(Job& job, const std::string& line);
+
+  const ServerConfig& config_;
+  JobStore& store_;
+  Metrics& metrics_;
+  Executor* executor_ = nullptr;
+  std::atomic<bool> draining_{false};
+  mutable std::mutex mutex_;  ///< guards jobs_ and idempotency_
+  std::map<std::string, std::shared_ptr<Job>> jobs_;
+  std::map<std::string, std::string> idempotency_;  ///< key -> job id
+  std::mutex submit_mutex_;  ///< one submission at a time: capacity and keys stay exact
+};
+
+}  // namespace shearcell::server

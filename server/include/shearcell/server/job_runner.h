@@ -1,0 +1,22 @@
+// Runs one job on the calling (worker) thread: builds or resumes the Simulation, records
+// it through io::RunRecorder (trajectory, checkpoints), feeds the live analysis and
+// forwards progress and observables to the listener.
+#pragma once
+
+#include <atomic>
+#include <nlohmann/json.hpp>
+
+#include "shearcell/server/job_spec.h"
+
+namespace shearcell::server {
+
+class JobRunner {
+ public:
+  /// interrupting: set by a daemon shutdown, so a cancelled run reports interrupted.
+  static RunOutcome run(const JobSpec& spec, JobListener& listener, CancelToken& cancel,
+                        const std::atomic<bool>& interrupting, int threads);
+  /// An observables event's data back into a record (the analysis of a resumed run).
+  static ObservableRecord record_from_json(const nlohmann::json& data);
+};
+
+}  // namespace shearcell::server

@@ -1,0 +1,56 @@
+// What an executor needs to run one job, and what it reports back.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shearcell/observables.h"
+#include "shearcell/scene.h"
+#include "shearcell/simulation.h"
+
+namespace shearcell::server {
+
+class LiveAnalysis;
+
+struct JobSpec {
+  std::string id;
+  Scene scene;               ///< validated
+  std::string scene_json;    ///< the scene as submitted (stored in the trajectory)
+  std::string job_dir;       ///< trajectory.h5, checkpoint.h5 live here
+  std::string packing_path;  ///< particles.from_job resolved to that job's final checkpoint
+  /// A restarted daemon continues the job from checkpoint.h5 (or from the start).
+  bool resume = false;
+  /// Observable records the job's event log already holds: after a resume the engine
+  /// recomputes some of them, and those are not logged twice.
+  std::int64_t logged_observables = 0;
+  /// The logged records, fed to the analysis before a resume continues.
+  std::vector<ObservableRecord> logged_records;
+};
+
+struct RunOutcome {
+  /// interrupted: stopped by a daemon shutdown; the job resumes on the next start.
+  enum class Kind { succeeded, failed, cancelled, interrupted };
+  Kind kind = Kind::failed;
+  std::optional<Failure> failure;
+  nlohmann::json summary;  ///< the analysis when shear strain is available, else null
+  RunCursor cursor;
+};
+
+/// Receives what a running job produces. Called from executor threads.
+class JobListener {
+ public:
+  virtual ~JobListener() = default;
+  /// Called before a queued job starts; a failure here fails it without running.
+  virtual std::optional<Failure> admit(const std::string& id) = 0;
+  virtual void on_started(const std::string& id, std::shared_ptr<LiveAnalysis> analysis) = 0;
+  virtual void on_progress(const std::string& id, const nlohmann::json& progress) = 0;
+  virtual void on_observables(const std::string& id, const nlohmann::json& record) = 0;
+  virtual void on_log(const std::string& id, const std::string& line) = 0;
+  virtual void on_finished(const std::string& id, const RunOutcome& outcome) = 0;
+};
+
+}  // namespace shearcell::server

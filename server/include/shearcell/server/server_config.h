@@ -1,0 +1,47 @@
+// Every knob of shearcelld, with the defaults the README and /v1/service-info report.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace shearcell::server {
+
+struct ServerConfig {
+  std::string bind = "127.0.0.1";  ///< loopback by default: opening the service is a choice
+  int port = 8080;                 ///< 0 = ephemeral (the actual port is logged at start)
+  std::string data_dir = "./data";
+  int workers = 1;          ///< simulations running at once
+  int threads_per_job = 1;  ///< engine threads of each simulation
+  bool allow_oversubscribe = false;
+  std::string token_file;      ///< "" = no authentication
+  std::string token;           ///< read from token_file at start
+  std::size_t max_queue = 64;  ///< queued (not yet running) jobs before 503
+  std::int64_t max_particles = 200'000;
+  std::int64_t max_steps = 100'000'000;
+  std::size_t max_body_bytes = 16u << 20;
+  int max_streams = 12;        ///< concurrent event streams and long-polls; < http_threads
+  int http_threads = 16;       ///< cpp-httplib pool size (one thread per connection)
+  double retain_days = 0;      ///< 0 = keep finished jobs until deleted
+  std::uint64_t max_disk = 0;  ///< bytes; 0 = unbounded
+  std::string log_level = "info";
+  double heartbeat_s = 5;  ///< stream heartbeat interval (frees threads of dead clients)
+  double max_wait_s = 30;  ///< upper bound of the observables long-poll
+};
+
+/// Result of reading argv: a config, or a message (and whether it was --help).
+struct ParsedCommandLine {
+  std::optional<ServerConfig> config;
+  std::string message;
+  bool help = false;
+};
+
+/// Parses and validates (ranges, stream cap below the pool, cores, token file).
+ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
+                                     unsigned hardware_threads);
+
+std::string usage_text();
+
+}  // namespace shearcell::server

@@ -1,0 +1,78 @@
+#include "shearcell/server/job.h"
+
+#include <chrono>
+
+namespace shearcell::server {
+namespace {
+double now_unix() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+nlohmann::json or_null(const std::string& s) {
+  return s.empty() ? nlohmann::json() : nlohmann::json(s);
+}
+}  // namespace
+
+nlohmann::json Job::status_locked() const {
+  return {{"id", id},
+          {"state", to_string(state)},
+          {"created_at", created_at},
+          {"created_unix", created_unix},
+          {"started_at", started_at},
+          {"started_unix", started_unix},
+          {"finished_at", finished_at},
+          {"finished_unix", finished_unix},
+          {"tags", tags},
+          {"idempotency_key", idempotency_key},
+          {"body_hash", body_hash},
+          {"sweep_id", sweep_id},
+          {"packing_path", packing_path},
+          {"progress", progress},
+          {"error", error},
+          {"summary", summary},
+          {"resumes", resumes},
+          {"interrupted", interrupted}};
+}
+
+JobState Job::current_state() const {
+  std::lock_guard lock(mutex);
+  return state;
+}
+
+nlohmann::json Job::to_json(bool full) const {
+  std::lock_guard lock(mutex);
+  nlohmann::json timings = {{"created_at", created_at},
+                            {"started_at", or_null(started_at)},
+                            {"finished_at", or_null(finished_at)}};
+  if (started_unix > 0) {
+    timings["queue_wait_s"] = started_unix - created_unix;
+    timings["run_s"] = (finished_unix > 0 ? finished_unix : now_unix()) - started_unix;
+  } else {
+    timings["queue_wait_s"] = (finished_unix > 0 ? finished_unix : now_unix()) - created_unix;
+    timings["run_s"] = nullptr;
+  }
+  const std::string base = "/v1/jobs/" + id;
+  nlohmann::json j = {{"id", id},
+                      {"state", to_string(state)},
+                      {"created_at", created_at},
+                      {"tags", tags},
+                      {"sweep_id", or_null(sweep_id)},
+                      {"progress", progress},
+                      {"timings", timings},
+                      {"error", error},
+                      {"resumes", resumes},
+                      {"last_seq", events.last_seq()},
+                      {"links",
+                       {{"self", base},
+                        {"events", base + "/events"},
+                        {"observables", base + "/observables"},
+                        {"log", base + "/log"},
+                        {"trajectory", base + "/trajectory"},
+                        {"analysis", base + "/analysis"}}}};
+  if (full) {
+    j["scene"] = scene_doc;
+    j["summary"] = summary;
+  }
+  return j;
+}
+
+}  // namespace shearcell::server

@@ -1,0 +1,594 @@
+#include "shearcell/server/job_manager.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+
+#include "shearcell/server/daemon_log.h"
+#include "shearcell/server/id_generator.h"
+#include "shearcell/server/job_runner.h"
+#include "shearcell/server/live_analysis.h"
+
+namespace shearcell::server {
+namespace {
+
+double now_unix() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (char ch : text) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 1099511628211ULL;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+Problem limit_problem(const std::string& name, nlohmann::json value, const std::string& pointer,
+                      const std::string& detail) {
+  Problem p = Problem::make(422, "limit-exceeded", detail);
+  p.limit = std::make_pair(name, std::move(value));
+  p.errors.push_back({pointer, detail});
+  return p;
+}
+
+bool valid_tag_key(const std::string& k) {
+  static const std::regex re("^[A-Za-z0-9_.-]{1,64}$");
+  return std::regex_match(k, re);
+}
+
+}  // namespace
+
+JobManager::JobManager(const ServerConfig& config, JobStore& store, Metrics& metrics)
+    : config_(config), store_(store), metrics_(metrics) {}
+
+JobManager::~JobManager() = default;
+
+Problem JobManager::not_found(const std::string& id) {
+  if (!IdGenerator::valid(id, 'j'))
+    return Problem::make(404, "job-not-found",
+                         "'" + id.substr(0, 64) + "' is not a job id (j + 20 hex digits)");
+  return Problem::make(404, "job-not-found", "no job " + id);
+}
+
+std::size_t JobManager::free_slots() const {
+  if (!executor_) return 0;
+  const std::size_t cap = executor_->capacity();
+  const std::size_t used = executor_->queued();
+  return used >= cap ? 0 : cap - used;
+}
+
+Problem JobManager::queue_full_problem() const {
+  Problem p = Problem::make(
+      503, "queue-full",
+      "the queue holds its limit of " + std::to_string(config_.max_queue) + " jobs; retry later");
+  p.limit = std::make_pair(std::string("max_queue"), nlohmann::json(config_.max_queue));
+  p.retry_after_s = 5;
+  return p;
+}
+
+std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std::string& prefix,
+                                           PreparedScene& out) const {
+  auto invalid = [&](std::vector<ProblemFieldError> errors) {
+    Problem p = Problem::make(422, "invalid-scene",
+                              std::to_string(errors.size()) + " problem(s) in the scene");
+    p.errors = std::move(errors);
+    return p;
+  };
+  if (!doc.is_object()) return invalid({{prefix, "must be a JSON object (a scene)"}});
+  // Limits first, with their names: they are configuration, not scene mistakes.
+  if (doc.contains("particles") && doc["particles"].is_object()) {
+    const auto& particles = doc["particles"];
+    if (particles.contains("count") && particles["count"].is_number() &&
+        particles["count"].get<double>() > static_cast<double>(config_.max_particles)) {
+      return limit_problem(
+          "max_particles", config_.max_particles, prefix + "/particles/count",
+          "at most " + std::to_string(config_.max_particles) + " particles (--max-particles)");
+    }
+    if (particles.contains("discs") && particles["discs"].is_array() &&
+        particles["discs"].size() > static_cast<std::size_t>(config_.max_particles)) {
+      return limit_problem(
+          "max_particles", config_.max_particles, prefix + "/particles/discs",
+          "at most " + std::to_string(config_.max_particles) + " particles (--max-particles)");
+    }
+    if (particles.contains("from_file")) {
+      return invalid({{prefix + "/particles/from_file",
+                       "not accepted by the service (it names a server file); use from_job"}});
+    }
+  }
+  if (doc.contains("protocol") && doc["protocol"].is_array()) {
+    for (std::size_t i = 0; i < doc["protocol"].size(); ++i) {
+      const auto& st = doc["protocol"][i];
+      if (!st.is_object()) continue;
+      for (const char* key : {"steps", "max_steps"}) {
+        if (st.contains(key) && st[key].is_number() &&
+            st[key].get<double>() > static_cast<double>(config_.max_steps)) {
+          return limit_problem(
+              "max_steps", config_.max_steps, prefix + "/protocol/" + std::to_string(i) + "/" + key,
+              "at most " + std::to_string(config_.max_steps) + " steps per stage (--max-steps)");
+        }
+      }
+    }
+  }
+  json::SceneLimits limits;
+  limits.max_particles = config_.max_particles;
+  limits.max_steps = config_.max_steps;
+  json::ParsedScene parsed = json::parse_scene(doc, limits);
+  if (!parsed.errors.empty() || !parsed.scene) {
+    std::vector<ProblemFieldError> errors;
+    for (const auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.detail});
+    if (errors.empty()) errors.push_back({prefix, "the scene could not be read"});
+    return invalid(std::move(errors));
+  }
+  out.doc = doc;
+  out.scene = std::move(*parsed.scene);
+  out.packing_path.clear();
+  if (out.scene.particles.from_job) {
+    const std::string& src = *out.scene.particles.from_job;
+    const std::string ptr = prefix + "/particles/from_job";
+    auto job = IdGenerator::valid(src, 'j') ? find(src) : nullptr;
+    if (!job) return invalid({{ptr, "no job '" + src.substr(0, 64) + "'"}});
+    if (job->current_state() != JobState::succeeded)
+      return invalid({{ptr, "job " + src + " has not succeeded (state " +
+                                to_string(job->current_state()) + ")"}});
+    const std::string ckpt = store_.job_file(src, "checkpoint.h5");
+    std::error_code ec;
+    if (!std::filesystem::exists(ckpt, ec))
+      return invalid({{ptr, "job " + src + " has no final checkpoint"}});
+    out.packing_path = ckpt;
+    out.scene.particles.from_file = ckpt;
+  }
+  return std::nullopt;
+}
+
+ApiResult JobManager::submit(const nlohmann::json& body, const std::string& key) {
+  nlohmann::json scene_doc = body;
+  std::map<std::string, std::string> tags;
+  std::string prefix;
+  if (body.is_object() && body.contains("scene")) {
+    prefix = "/scene";
+    scene_doc = body["scene"];
+    std::vector<ProblemFieldError> errors;
+    for (const auto& [k, v] : body.items()) {
+      if (k == "scene") continue;
+      if (k != "tags") {
+        errors.push_back({"/" + k, "unknown field; expected scene and tags"});
+        continue;
+      }
+      if (!v.is_object()) {
+        errors.push_back({"/tags", "must be an object of strings"});
+        continue;
+      }
+      if (v.size() > 32) errors.push_back({"/tags", "at most 32 tags"});
+      for (const auto& [tk, tv] : v.items()) {
+        if (!valid_tag_key(tk))
+          errors.push_back({"/tags/" + tk, "tag names are 1-64 of A-Z a-z 0-9 _ . -"});
+        else if (!tv.is_string())
+          errors.push_back({"/tags/" + tk, "must be a string"});
+        else if (tv.get<std::string>().size() > 256)
+          errors.push_back({"/tags/" + tk, "at most 256 characters"});
+        else
+          tags[tk] = tv.get<std::string>();
+      }
+    }
+    if (!errors.empty()) {
+      Problem p = Problem::make(422, "invalid-request", "the job request is invalid");
+      p.errors = std::move(errors);
+      return ApiResult::fail(p);
+    }
+  }
+  if (key.size() > 255 || std::any_of(key.begin(), key.end(), [](char c) {
+        return static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e;
+      })) {
+    return ApiResult::fail(Problem::make(400, "invalid-request",
+                                         "Idempotency-Key must be 1-255 printable characters"));
+  }
+  const std::string hash = fnv1a_hex(body.dump());
+  std::lock_guard submit_lock(submit_mutex_);
+  if (!key.empty()) {
+    std::shared_ptr<Job> previous;
+    {
+      std::lock_guard lock(mutex_);
+      if (auto it = idempotency_.find(key); it != idempotency_.end()) {
+        if (auto jt = jobs_.find(it->second); jt != jobs_.end()) previous = jt->second;
+      }
+    }
+    if (previous) {
+      if (previous->body_hash == hash) {
+        ApiResult r = ApiResult::ok(200, previous->to_json(true));
+        r.headers["Location"] = "/v1/jobs/" + previous->id;
+        return r;
+      }
+      return ApiResult::fail(Problem::make(
+          422, "idempotency-key-reused",
+          "Idempotency-Key '" + key + "' was used for job " + previous->id + " with another body"));
+    }
+  }
+  if (draining()) {
+    Problem p = Problem::make(503, "shutting-down", "the service is shutting down");
+    p.retry_after_s = 5;
+    return ApiResult::fail(p);
+  }
+  PreparedScene prepared;
+  if (auto problem = prepare(scene_doc, prefix, prepared)) return ApiResult::fail(*problem);
+  if (free_slots() == 0) return ApiResult::fail(queue_full_problem());
+  std::shared_ptr<Job> job = create(std::move(prepared), tags, "", key, hash);
+  if (!job) return ApiResult::fail(queue_full_problem());
+  ApiResult r = ApiResult::ok(201, job->to_json(true));
+  r.headers["Location"] = "/v1/jobs/" + job->id;
+  return r;
+}
+
+JobSpec JobManager::spec_for(const Job& job) const {
+  JobSpec spec;
+  spec.id = job.id;
+  spec.scene = job.scene;
+  spec.scene_json = job.scene_doc.dump();
+  spec.job_dir = job.dir;
+  spec.packing_path = job.packing_path;
+  return spec;
+}
+
+std::shared_ptr<Job> JobManager::create(PreparedScene prepared,
+                                        std::map<std::string, std::string> tags,
+                                        const std::string& sweep_id, const std::string& key,
+                                        const std::string& body_hash) {
+  const std::string id = IdGenerator::next('j');
+  auto job = std::make_shared<Job>(id, store_.job_dir(id));
+  job->scene_doc = std::move(prepared.doc);
+  job->scene = std::move(prepared.scene);
+  job->packing_path = prepared.packing_path;
+  job->tags = std::move(tags);
+  job->sweep_id = sweep_id;
+  job->idempotency_key = key;
+  job->body_hash = body_hash;
+  job->created_at = rfc3339_now();
+  job->created_unix = now_unix();
+  store_.create(*job);
+  job->events.append("state", {{"state", "queued"}}, true);
+  append_log(*job, "queued");
+  {
+    std::lock_guard lock(mutex_);
+    jobs_[id] = job;
+    if (!key.empty()) idempotency_[key] = id;
+  }
+  if (executor_->submit(spec_for(*job), false) != SubmitResult::accepted) {
+    std::lock_guard lock(mutex_);
+    jobs_.erase(id);
+    if (!key.empty()) idempotency_.erase(key);
+    job->events.close();
+    job->log_file.close();
+    store_.remove(id);
+    return nullptr;
+  }
+  metrics_.count_submitted();
+  DaemonLog::write(LogLevel::info, "job_submitted", {{"job", id}, {"sweep", sweep_id}});
+  return job;
+}
+
+std::shared_ptr<Job> JobManager::find(const std::string& id) const {
+  if (!IdGenerator::valid(id, 'j')) return nullptr;
+  std::lock_guard lock(mutex_);
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? nullptr : it->second;
+}
+
+ApiResult JobManager::get(const std::string& id) const {
+  auto job = find(id);
+  if (!job) return ApiResult::fail(not_found(id));
+  return ApiResult::ok(200, job->to_json(true));
+}
+
+ApiResult JobManager::list(const JobListQuery& q) const {
+  std::vector<std::shared_ptr<Job>> all;
+  {
+    std::lock_guard lock(mutex_);
+    for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) all.push_back(it->second);
+  }
+  nlohmann::json items = nlohmann::json::array();
+  std::string last;
+  bool more = false;
+  for (const auto& job : all) {
+    if (!q.page_token.empty() && job->id >= q.page_token) continue;
+    if (q.state && job->current_state() != *q.state) continue;
+    bool match = true;
+    for (const auto& [k, v] : q.tags) {
+      auto it = job->tags.find(k);
+      if (it == job->tags.end() || it->second != v) match = false;
+    }
+    if (!match) continue;
+    if (items.size() >= q.limit) {
+      more = true;
+      break;
+    }
+    items.push_back(job->to_json(false));
+    last = job->id;
+  }
+  return ApiResult::ok(
+      200, {{"jobs", items}, {"next_page_token", more ? nlohmann::json(last) : nlohmann::json()}});
+}
+
+void JobManager::transition_locked(Job& job, JobState to, nlohmann::json extra) {
+  job.state = to;
+  if (to == JobState::running && job.started_unix == 0) {
+    job.started_at = rfc3339_now();
+    job.started_unix = now_unix();
+  }
+  if (is_terminal(to)) {
+    job.finished_at = rfc3339_now();
+    job.finished_unix = now_unix();
+    job.interrupted = false;
+  }
+  store_.save_status(job);
+  nlohmann::json data = {{"state", to_string(to)}};
+  if (extra.is_object())
+    for (auto& [k, v] : extra.items()) data[k] = v;
+  job.events.append("state", data, true);
+  metrics_.count_events();
+  if (is_terminal(to)) {
+    job.events.append("end", {{"state", to_string(to)}}, true);
+    metrics_.count_finished(to_string(to));
+  }
+  append_log(job, std::string("state ") + to_string(to));
+  DaemonLog::write(LogLevel::info, "job_state", {{"job", job.id}, {"state", to_string(to)}});
+}
+
+void JobManager::append_log(Job& job, const std::string& line) {
+  job.log_file.append(rfc3339_now() + " " + line + "\n");
+}
+
+ApiResult JobManager::cancel(const std::string& id) {
+  auto job = find(id);
+  if (!job) return ApiResult::fail(not_found(id));
+  int status = 202;
+  {
+    std::lock_guard lock(job->mutex);
+    switch (job->state) {
+      case JobState::cancelled:
+        status = 200;
+        break;
+      case JobState::succeeded:
+      case JobState::failed:
+        return ApiResult::fail(Problem::make(
+            409, "job-finished",
+            "job " + id + " already " + to_string(job->state) + "; nothing to cancel"));
+      case JobState::cancelling:
+        break;
+      case JobState::queued:
+      case JobState::running: {
+        const CancelResult r = executor_->cancel(id);
+        transition_locked(*job, JobState::cancelling);
+        if (r == CancelResult::removed_from_queue) transition_locked(*job, JobState::cancelled);
+        break;
+      }
+    }
+  }
+  return ApiResult::ok(status, job->to_json(false));
+}
+
+ApiResult JobManager::remove(const std::string& id) {
+  auto job = find(id);
+  if (!job) return ApiResult::fail(not_found(id));
+  {
+    std::lock_guard lock(job->mutex);
+    if (!is_terminal(job->state))
+      return ApiResult::fail(Problem::make(409, "job-running",
+                                           "job " + id + " is " + to_string(job->state) +
+                                               "; cancel it and wait for cancelled first"));
+  }
+  {
+    std::lock_guard lock(mutex_);
+    jobs_.erase(id);
+    if (!job->idempotency_key.empty()) idempotency_.erase(job->idempotency_key);
+  }
+  job->events.close();
+  job->log_file.close();
+  store_.remove(id);
+  DaemonLog::write(LogLevel::info, "job_deleted", {{"job", id}});
+  return ApiResult::ok(204, nullptr);
+}
+
+std::map<std::string, std::int64_t> JobManager::count_by_state() const {
+  std::map<std::string, std::int64_t> counts;
+  for (JobState s : {JobState::queued, JobState::running, JobState::cancelling, JobState::succeeded,
+                     JobState::failed, JobState::cancelled})
+    counts[to_string(s)] = 0;
+  std::vector<std::shared_ptr<Job>> all;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, job] : jobs_) all.push_back(job);
+  }
+  for (const auto& job : all) ++counts[to_string(job->current_state())];
+  return counts;
+}
+
+void JobManager::expire_old_jobs() {
+  if (config_.retain_days <= 0) return;
+  const double cutoff = now_unix() - config_.retain_days * 86400.0;
+  std::vector<std::string> old;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, job] : jobs_) {
+      std::lock_guard jl(job->mutex);
+      if (is_terminal(job->state) && job->finished_unix > 0 && job->finished_unix < cutoff)
+        old.push_back(id);
+    }
+  }
+  for (const auto& id : old) remove(id);
+}
+
+void JobManager::recover() {
+  auto loaded = store_.load_all();
+  std::vector<std::shared_ptr<Job>> resume, requeue;
+  for (auto& job : loaded) {
+    json::ParsedScene parsed = json::parse_scene(job->scene_doc);
+    std::lock_guard lock(job->mutex);
+    if (parsed.scene) {
+      job->scene = std::move(*parsed.scene);
+      if (!job->packing_path.empty()) job->scene.particles.from_file = job->packing_path;
+    } else if (!is_terminal(job->state)) {
+      job->error = {{"kind", "interrupted"},
+                    {"message", "the stored scene no longer parses after the restart"}};
+      transition_locked(*job, JobState::failed, {{"error", job->error}});
+    }
+    {
+      std::lock_guard reg(mutex_);
+      jobs_[job->id] = job;
+      if (!job->idempotency_key.empty()) idempotency_[job->idempotency_key] = job->id;
+    }
+    switch (job->state) {
+      case JobState::queued:
+        requeue.push_back(job);
+        break;
+      case JobState::running:
+        resume.push_back(job);
+        break;
+      case JobState::cancelling:
+        transition_locked(*job, JobState::cancelled,
+                          {{"reason", "daemon restarted while cancelling"}});
+        break;
+      default:
+        if (!job->events.has_end())
+          job->events.append("end", {{"state", to_string(job->state)}}, true);
+        break;
+    }
+  }
+  for (auto& job : resume) {
+    JobSpec spec = spec_for(*job);
+    spec.resume = true;
+    for (const auto& e : job->events.after(0)) {
+      if (e.type != "observables") continue;
+      spec.logged_records.push_back(JobRunner::record_from_json(e.data));
+    }
+    spec.logged_observables = static_cast<std::int64_t>(spec.logged_records.size());
+    {
+      std::lock_guard lock(job->mutex);
+      ++job->resumes;
+      job->interrupted = false;
+      store_.save_status(*job);
+      job->events.append("state",
+                         {{"state", "running"},
+                          {"resumed", true},
+                          {"reason", "daemon restart: continuing from the last checkpoint"}},
+                         true);
+      append_log(*job, "daemon restarted: resuming");
+    }
+    metrics_.count_resumed();
+    executor_->submit(std::move(spec), true);
+    DaemonLog::write(LogLevel::info, "job_resumed", {{"job", job->id}});
+  }
+  for (auto& job : requeue) {
+    executor_->submit(spec_for(*job), true);
+    DaemonLog::write(LogLevel::info, "job_requeued", {{"job", job->id}});
+  }
+  DaemonLog::write(
+      LogLevel::info, "store_loaded",
+      {{"jobs", loaded.size()}, {"resumed", resume.size()}, {"requeued", requeue.size()}});
+}
+
+// ---- JobListener -------------------------------------------------------------------------
+
+std::optional<Failure> JobManager::admit(const std::string& id) {
+  (void)id;
+  if (config_.max_disk == 0) return std::nullopt;
+  const std::uint64_t used = store_.disk_usage();
+  if (used < config_.max_disk) return std::nullopt;
+  Failure f;
+  f.kind = "resource_limit";
+  f.message = "the job store holds " + std::to_string(used) + " bytes, at or above --max-disk " +
+              std::to_string(config_.max_disk);
+  f.hint = "delete finished jobs (DELETE /v1/jobs/{id}) or raise --max-disk";
+  return f;
+}
+
+void JobManager::on_started(const std::string& id, std::shared_ptr<LiveAnalysis> analysis) {
+  auto job = find(id);
+  if (!job) return;
+  std::lock_guard lock(job->mutex);
+  job->analysis = std::move(analysis);
+  if (job->state == JobState::queued) transition_locked(*job, JobState::running);
+}
+
+void JobManager::on_progress(const std::string& id, const nlohmann::json& progress) {
+  auto job = find(id);
+  if (!job) return;
+  std::lock_guard lock(job->mutex);
+  const std::int64_t before =
+      job->progress.is_object() ? job->progress.value("step", std::int64_t{0}) : 0;
+  const std::int64_t after = progress.value("step", std::int64_t{0});
+  if (after > before) metrics_.add_steps(after - before);
+  job->progress = progress;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - job->last_progress_event >= std::chrono::seconds(1)) {
+    job->last_progress_event = now;
+    job->events.append("progress", progress);
+    metrics_.count_events();
+  }
+}
+
+void JobManager::on_observables(const std::string& id, const nlohmann::json& record) {
+  auto job = find(id);
+  if (!job) return;
+  job->events.append("observables", record);
+  metrics_.count_observables();
+  metrics_.count_events();
+}
+
+void JobManager::on_log(const std::string& id, const std::string& line) {
+  auto job = find(id);
+  if (!job) return;
+  append_log(*job, line);
+  job->events.append("log", {{"message", line}});
+  metrics_.count_events();
+}
+
+void JobManager::on_finished(const std::string& id, const RunOutcome& outcome) {
+  auto job = find(id);
+  if (!job) return;
+  std::lock_guard lock(job->mutex);
+  if (outcome.kind == RunOutcome::Kind::interrupted) {
+    // Not the user's cancel: the job stays running on disk and resumes on the next start.
+    job->interrupted = true;
+    if (job->state == JobState::cancelling) {
+      store_.save_status(*job);
+      return;
+    }
+    store_.save_status(*job);
+    append_log(*job, "interrupted by shutdown at step " + std::to_string(outcome.cursor.step) +
+                         "; resumes on the next start");
+    job->events.append("log",
+                       {{"message", "interrupted by daemon shutdown; resumes on the next start"},
+                        {"step", outcome.cursor.step}},
+                       true);
+    return;
+  }
+  if (job->progress.is_object() && outcome.kind == RunOutcome::Kind::succeeded) {
+    job->progress["fraction"] = 1.0;
+    job->progress["eta_s"] = 0.0;
+  }
+  job->summary = outcome.summary;
+  job->analysis.reset();
+  switch (outcome.kind) {
+    case RunOutcome::Kind::succeeded:
+      transition_locked(*job, JobState::succeeded);
+      break;
+    case RunOutcome::Kind::failed: {
+      Failure f = outcome.failure.value_or(Failure{"internal", "the run failed", {}, {}, {}});
+      job->error = json::to_json(f);
+      append_log(*job, "failed: " + f.kind + ": " + f.message);
+      transition_locked(*job, JobState::failed, {{"error", job->error}});
+      break;
+    }
+    case RunOutcome::Kind::cancelled:
+    case RunOutcome::Kind::interrupted:
+      transition_locked(*job, JobState::cancelled);
+      break;
+  }
+}
+
+}  // namespace shearcell::server

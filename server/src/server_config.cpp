@@ -1,0 +1,174 @@
+#include "shearcell/server/server_config.h"
+
+#include <charconv>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace shearcell::server {
+namespace {
+
+template <class T>
+bool parse_number(const std::string& text, T& out) {
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(first, last, out);
+  return ec == std::errc() && ptr == last;
+}
+
+bool parse_double(const std::string& text, double& out) {
+  try {
+    std::size_t used = 0;
+    out = std::stod(text, &used);
+    return used == text.size();
+  } catch (...) {
+    return false;
+  }
+}
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+  std::size_t b = 0;
+  while (b < s.size() && s[b] == ' ') ++b;
+  return s.substr(b);
+}
+
+}  // namespace
+
+std::string usage_text() {
+  return "usage: shearcelld [--port P] [--bind ADDR] [--data-dir DIR] [--workers W]\n"
+         "                  [--threads-per-job T] [--allow-oversubscribe] [--token-file F]\n"
+         "                  [--max-queue N] [--max-particles N] [--max-steps N]\n"
+         "                  [--max-body-bytes N] [--max-streams N] [--http-threads N]\n"
+         "                  [--retain-days D] [--max-disk BYTES] [--heartbeat-s S]\n"
+         "                  [--log-level debug|info|warn|error]\n"
+         "defaults: 127.0.0.1:8080, ./data, 1 worker x 1 thread; port 0 = ephemeral\n";
+}
+
+ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
+                                     unsigned hardware_threads) {
+  ParsedCommandLine out;
+  ServerConfig c;
+  auto fail = [&](std::string msg) {
+    out.config.reset();
+    out.message = std::move(msg);
+    return out;
+  };
+  using Setter = std::function<bool(const std::string&)>;
+  auto positive_size = [](std::size_t& field) {
+    return Setter([&field](const std::string& v) {
+      std::size_t x = 0;
+      if (!parse_number(v, x) || x == 0) return false;
+      field = x;
+      return true;
+    });
+  };
+  auto positive_int = [](int& field, int lo) {
+    return Setter([&field, lo](const std::string& v) {
+      int x = 0;
+      if (!parse_number(v, x) || x < lo) return false;
+      field = x;
+      return true;
+    });
+  };
+  auto positive_i64 = [](std::int64_t& field) {
+    return Setter([&field](const std::string& v) {
+      std::int64_t x = 0;
+      if (!parse_number(v, x) || x <= 0) return false;
+      field = x;
+      return true;
+    });
+  };
+  std::map<std::string, Setter> options{
+      {"--port", Setter([&](const std::string& v) {
+         int x = 0;
+         if (!parse_number(v, x) || x < 0 || x > 65535) return false;
+         c.port = x;
+         return true;
+       })},
+      {"--bind", Setter([&](const std::string& v) {
+         c.bind = v;
+         return !v.empty();
+       })},
+      {"--data-dir", Setter([&](const std::string& v) {
+         c.data_dir = v;
+         return !v.empty();
+       })},
+      {"--workers", positive_int(c.workers, 1)},
+      {"--threads-per-job", positive_int(c.threads_per_job, 1)},
+      {"--token-file", Setter([&](const std::string& v) {
+         c.token_file = v;
+         return !v.empty();
+       })},
+      {"--max-queue", positive_size(c.max_queue)},
+      {"--max-particles", positive_i64(c.max_particles)},
+      {"--max-steps", positive_i64(c.max_steps)},
+      {"--max-body-bytes", positive_size(c.max_body_bytes)},
+      {"--max-streams", positive_int(c.max_streams, 1)},
+      {"--http-threads", positive_int(c.http_threads, 2)},
+      {"--retain-days", Setter([&](const std::string& v) {
+         return parse_double(v, c.retain_days) && c.retain_days >= 0;
+       })},
+      {"--max-disk", Setter([&](const std::string& v) { return parse_number(v, c.max_disk); })},
+      {"--heartbeat-s", Setter([&](const std::string& v) {
+         return parse_double(v, c.heartbeat_s) && c.heartbeat_s >= 0.05 && c.heartbeat_s <= 300;
+       })},
+      {"--log-level", Setter([&](const std::string& v) {
+         c.log_level = v;
+         return v == "debug" || v == "info" || v == "warn" || v == "error";
+       })},
+  };
+  bool streams_given = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string key = args[i];
+    std::string value;
+    bool inline_value = false;
+    if (auto eq = key.find('='); key.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = key.substr(eq + 1);
+      key = key.substr(0, eq);
+      inline_value = true;
+    }
+    if (key == "--help" || key == "-h") {
+      out.help = true;
+      out.message = usage_text();
+      return out;
+    }
+    if (key == "--allow-oversubscribe") {
+      c.allow_oversubscribe = true;
+      continue;
+    }
+    auto it = options.find(key);
+    if (it == options.end()) return fail("unknown option '" + key + "'\n" + usage_text());
+    if (!inline_value) {
+      if (i + 1 >= args.size()) return fail("option " + key + " needs a value");
+      value = args[++i];
+    }
+    if (!it->second(value)) return fail("invalid value '" + value + "' for " + key);
+    if (key == "--max-streams") streams_given = true;
+  }
+  if (!streams_given) c.max_streams = std::max(1, c.http_threads - 4);
+  if (c.max_streams >= c.http_threads) {
+    // One pooled thread per connection: streams must leave threads for ordinary requests.
+    return fail("--max-streams (" + std::to_string(c.max_streams) +
+                ") must be below --http-threads (" + std::to_string(c.http_threads) + ")");
+  }
+  const unsigned cores = hardware_threads == 0 ? 1 : hardware_threads;
+  const long demand = static_cast<long>(c.workers) * c.threads_per_job;
+  if (!c.allow_oversubscribe && demand > static_cast<long>(cores)) {
+    return fail("--workers x --threads-per-job = " + std::to_string(demand) + " exceeds the " +
+                std::to_string(cores) + " cores; pass --allow-oversubscribe to insist");
+  }
+  if (!c.token_file.empty()) {
+    std::ifstream in(c.token_file);
+    if (!in) return fail("cannot read --token-file " + c.token_file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    c.token = trim(ss.str());
+    if (c.token.empty()) return fail("--token-file " + c.token_file + " is empty");
+  }
+  out.config = c;
+  return out;
+}
+
+}  // namespace shearcell::server
