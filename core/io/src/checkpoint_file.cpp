@@ -162,6 +162,7 @@ void write_checkpoint(const std::string& path, const Snapshot& snapshot,
                       const std::string& scene_json) {
   H5ErrorContext ctx(path, "checkpoint");
   H5ErrorContext temp_ctx(checkpoint_temp_path(path), "checkpoint");
+  H5File::check_creatable(ctx);  // name the checkpoint, not its temporary, in errors
   AtomicFileReplace replace(path, temp_ctx.path(), ctx);
   {
     H5File file = H5File::create(temp_ctx);

@@ -98,8 +98,7 @@ std::string describe_file(const std::string& path) {
     checkpoint = top.has_attribute("shearcell_file");
     if (!checkpoint && !top.has("h5md")) {
       ctx.fail_with("describe it",
-                    "it is an HDF5 file but neither a shearcell trajectory nor "
-                    "a checkpoint",
+                    "it is an HDF5 file but not a shearcell trajectory or checkpoint",
                     "give a file written by shearcell");
     }
   }

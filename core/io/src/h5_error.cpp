@@ -62,7 +62,14 @@ void H5ErrorContext::fail(std::string_view what) const {
   const StackSummary s = take_stack();
   const std::string all = s.innermost + " " + s.system;
   std::string reason = s.innermost.empty() ? "HDF5 reported an error" : s.innermost;
-  if (!s.system.empty() && s.system != s.innermost) reason += " (" + s.system + ")";
+  // The file driver's messages carry the system's own words; they are what users need.
+  const std::string& sys = s.system.empty() ? s.innermost : s.system;
+  if (const auto at = sys.find("error message = '"); at != std::string::npos) {
+    const auto from = at + 17;
+    reason = sys.substr(from, sys.find('\'', from) - from);
+  } else if (!s.system.empty() && s.system != s.innermost) {
+    reason += " (" + s.system + ")";
+  }
   std::string hint;
   if (saved_errno == ENOSPC || contains(all, "No space left")) {
     reason = "the disk is full (" + reason + ")";
@@ -75,6 +82,8 @@ void H5ErrorContext::fail(std::string_view what) const {
     hint = "it cannot be read as it is; re-run, or resume from its checkpoint";
   } else if (contains(all, "Permission denied")) {
     hint = "check the file's and the directory's permissions";
+  } else if (what.starts_with("create")) {
+    hint = "choose a writable location on a local disk";
   } else if (contains(all, "unable to lock file")) {
     hint = "another process has it open for writing; wait for it or use a copy";
   } else {

@@ -19,7 +19,9 @@ H5Handle latest_format_fapl(const H5ErrorContext& ctx) {
   return fapl;
 }
 
-void check_creatable(const H5ErrorContext& ctx) {
+}  // namespace
+
+void H5File::check_creatable(const H5ErrorContext& ctx) {
   const fs::path p(ctx.path());
   fs::path dir = p.parent_path();
   if (dir.empty()) dir = ".";
@@ -42,6 +44,8 @@ void check_creatable(const H5ErrorContext& ctx) {
     ctx.fail_with("create the file", "a directory of that name exists", "choose another path");
   }
 }
+
+namespace {
 
 void check_openable(const H5ErrorContext& ctx) {
   const fs::path p(ctx.path());

@@ -15,6 +15,8 @@ class H5File {
 
   /// Creates (truncating) the file in the 1.10 format (needed for SWMR and large attributes).
   static H5File create(const H5ErrorContext& ctx);
+  /// The checks create() makes first: the directory exists, is one, and is writable.
+  static void check_creatable(const H5ErrorContext& ctx);
   /// Opens an existing file. Reading falls back to SWMR reading, which is what opens a file
   /// whose writer is still running or was killed; read_write clears the "open for writing"
   /// flags a killed writer leaves behind (the SWMR protocol kept the content consistent).

@@ -26,7 +26,11 @@ constexpr hsize_t kMaxDiscsPerChunk = 32768;
 // Short series (step, time, observables, cell) are small and rewritten in place as they
 // grow: left unfiltered their chunks keep their size and address, so no space is leaked.
 constexpr hsize_t kSeriesChunk = 512;
-constexpr hsize_t kContactChunk = 8192;
+// Contacts: a chunk of about one frame's contacts (~2 per disc), so that a frame
+// completes about one chunk and the partial chunk recompressed at each flush stays small.
+hsize_t contact_chunk(hsize_t discs) {
+  return std::clamp<hsize_t>(2 * discs, 1024, 65536);
+}
 // Observables are buffered and written in batches; the batch is also flushed with every
 // frame and checkpoint, and at least this often.
 constexpr std::size_t kObservableBatch = 64;
@@ -231,7 +235,7 @@ void TrajectoryWriter::Impl::create_layout(const TrajectoryHeader& h) {
     c_offset = ExtendableDataset::create(g.get(), "offset", H5T_NATIVE_INT64, {}, series, ctx);
     const std::int64_t zero = 0;
     c_offset.append_one(zero);
-    const ChunkPolicy pc{kContactChunk, deflate, 0};
+    const ChunkPolicy pc{contact_chunk(n), deflate, 0};
     c_pair = ExtendableDataset::create(g.get(), "pair", H5T_NATIVE_INT32, {2}, pc, ctx);
     c_normal = ExtendableDataset::create(g.get(), "normal_force", H5T_NATIVE_DOUBLE, {}, pc, ctx);
     c_tangential =
@@ -239,7 +243,7 @@ void TrajectoryWriter::Impl::create_layout(const TrajectoryHeader& h) {
     c_rolling =
         ExtendableDataset::create(g.get(), "rolling_torque", H5T_NATIVE_DOUBLE, {}, pc, ctx);
     c_sliding = ExtendableDataset::create(g.get(), "sliding", H5T_NATIVE_UINT8, {},
-                                          ChunkPolicy{4 * kContactChunk, deflate, 0}, ctx);
+                                          ChunkPolicy{4 * contact_chunk(n), deflate, 0}, ctx);
     cg.set("layout",
            "compressed sparse rows: contacts of frame k are rows offset[k] .. offset[k+1]-1; "
            "pair holds row indices into /particles/discs");

@@ -1,0 +1,45 @@
+#include "scene_file.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace shearcell::cli {
+
+SceneFile::SceneFile(const std::string& path) : path_(path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    read_error_ = "scene '" + path + "' is a directory; give a scene JSON file";
+    return;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    read_error_ = "cannot read scene '" + path + "': " + std::strerror(errno);
+    return;
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  text_ = buf.str();
+  json::ParsedScene parsed = json::parse_scene(text_);
+  errors_ = std::move(parsed.errors);
+  scene_ = std::move(parsed.scene);
+  if (scene_ && scene_->particles.from_file) {
+    const fs::path p(*scene_->particles.from_file);
+    if (p.is_relative()) {
+      scene_->particles.from_file = (fs::path(path).parent_path() / p).lexically_normal().string();
+    }
+  }
+}
+
+std::string SceneFile::error_report() const {
+  std::string out;
+  for (const auto& e : errors_) {
+    out += path_ + ": " + (e.pointer.empty() ? "(document)" : e.pointer) + ": " + e.detail + "\n";
+  }
+  return out;
+}
+
+}  // namespace shearcell::cli
