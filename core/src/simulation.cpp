@@ -32,6 +32,9 @@ using Clock = std::chrono::steady_clock;
 constexpr double kCompressionRatePerContactTime = 1e-3;
 /// How often (in steps) the stop criteria of compress and relax are evaluated.
 constexpr std::int64_t kCriteriaEvery = 50;
+/// Compression heats the packing (the cell does work on it); a background drag with this
+/// time, in contact times, removes that heat, as the viscous damping of a preparation would.
+constexpr double kCompressionDragContactTimes = 10;
 /// Compression under pressure control ends after this many consecutive passed checks.
 constexpr std::int32_t kConsecutiveChecks = 4;
 /// Relative pressure tolerance of a compress stage whose `until` names none.
@@ -360,7 +363,7 @@ struct Simulation::Impl {
 
   /// Compress phase 0: shrink towards the target at a fixed strain rate.
   void compress_at_rate(const Stage& st) {
-    double rate = kCompressionRatePerContactTime / (t_c > 0 ? t_c : 50 * dt);
+    double rate = kCompressionRatePerContactTime / contact_time();
     if (pressure_target(st) && confining() > 0) {
       // Slow down as the load builds up, so the packing is not driven past its target.
       const double load = walls() ? cell.stress_yy : 0.5 * (cell.stress_xx + cell.stress_yy);
@@ -596,6 +599,7 @@ struct Simulation::Impl {
     }
     if (torque_active)
       for (std::size_t i = 0; i < n; ++i) w[i] += tq[i] * ij[i] * half;
+    if (st && st->kind == StageKind::compress) apply_compression_drag();
     if (need_virial) update_cell_stress();
     if (barostat_x || barostat_y) barostat_kick(half);
     top_wall_kick(half);
@@ -615,6 +619,19 @@ struct Simulation::Impl {
     return std::nullopt;
   }
 
+  void apply_compression_drag() {
+    const double factor = std::exp(-dt / (kCompressionDragContactTimes * contact_time()));
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      d.vx[i] *= factor;
+      d.vy[i] *= factor;
+      d.omega[i] *= factor;
+    }
+  }
+
+  /// The estimated contact time, or 50 steps where the scene gives no way to estimate it.
+  double contact_time() const { return t_c > 0 ? t_c : 50 * dt; }
+
   bool compress_target_met(const Stage& st) const {
     if (st.solid_fraction || scene.boundary.solid_fraction) return target_reached(st);
     // The bulk stress, not the wall force: a grain caught by the closing wall must not count.
@@ -623,9 +640,11 @@ struct Simulation::Impl {
   }
 
   std::string time_step_hint() const {
-    return "the time step may be too large for the stiffness (dt/t_c = " +
+    return "either the time step is too large for the stiffness (dt/t_c = " +
            format_double(info.dt_over_t_c) +
-           "): lower integration.dt_fraction or integration.dt, or soften contact.normal";
+           "): lower integration.dt_fraction or integration.dt; or the packing is loaded beyond "
+           "what contact.normal.stiffness allows (a dense constant-volume cell): stiffen the "
+           "contacts, lower the solid fraction, or raise integration.max_overlap";
   }
 
   Failure instability_overlap() const {
@@ -782,7 +801,7 @@ struct Simulation::Impl {
       case StageKind::relax:
         return st.steps.value_or(10000);
       case StageKind::compress: {
-        const double r = kCompressionRatePerContactTime / (t_c > 0 ? t_c : 50 * dt);
+        const double r = kCompressionRatePerContactTime / contact_time();
         const double target =
             st.solid_fraction.value_or(scene.boundary.solid_fraction.value_or(0.84));
         const double now = std::max(1e-6, current_solid_fraction());

@@ -1,0 +1,177 @@
+// Particle-steps per second of the shear stage of a scene (default: the standard benchmark
+// scene, the LAMMPS-equivalent api/examples/lees_edwards_benchmark.json), for the full
+// contact model and for the frictionless one, optionally on a k x k replica of the packing.
+// Prints the median of --repeat runs. scripts/bench_vs_lammps.sh runs LAMMPS beside it.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "shearcell/json/scene_codec.h"
+#include "shearcell/simulation.h"
+
+using namespace shearcell;
+
+namespace {
+
+struct Options {
+  std::string scene = SHEARCELL_SOURCE_DIR "/api/examples/lees_edwards_benchmark.json";
+  std::int64_t steps = 20000;
+  int repeat = 3;
+  int replicate = 1;
+  int threads = 1;
+  std::vector<std::string> models = {"full", "frictionless"};
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++k];
+    };
+    if (a == "--scene")
+      o.scene = next();
+    else if (a == "--steps")
+      o.steps = std::stoll(next());
+    else if (a == "--repeat")
+      o.repeat = std::stoi(next());
+    else if (a == "--replicate")
+      o.replicate = std::stoi(next());
+    else if (a == "--threads")
+      o.threads = std::stoi(next());
+    else if (a == "--model")
+      o.models = {next()};
+    else {
+      std::fprintf(stderr,
+                   "usage: core_throughput [--scene FILE] [--steps N] [--repeat R] "
+                   "[--replicate K] [--threads T] [--model full|frictionless]\n");
+      std::exit(2);
+    }
+  }
+  return o;
+}
+
+Scene load(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  auto parsed = json::parse_scene(text.str());
+  if (!parsed.scene) {
+    for (const auto& e : parsed.errors)
+      std::fprintf(stderr, "%s: %s %s\n", path.c_str(), e.pointer.c_str(), e.detail.c_str());
+    std::exit(2);
+  }
+  return *parsed.scene;
+}
+
+/// Copies the packing k x k times side by side (fresh springs: the replica starts unsheared).
+Snapshot replicate(const Snapshot& s, int k) {
+  Snapshot out = s;
+  if (k <= 1) return out;
+  out.discs = DiscState{};
+  for (int a = 0; a < k; ++a)
+    for (int b = 0; b < k; ++b)
+      for (std::size_t i = 0; i < s.discs.size(); ++i) {
+        const auto j = out.discs.add(s.discs.x[i] + a * s.cell.lx, s.discs.y[i] + b * s.cell.ly,
+                                     s.discs.radius[i], 1.0, s.discs.kind[i]);
+        out.discs.mass[j] = s.discs.mass[i];
+        out.discs.inertia[j] = s.discs.inertia[i];
+        out.discs.inv_mass[j] = s.discs.inv_mass[i];
+        out.discs.inv_inertia[j] = s.discs.inv_inertia[i];
+        out.discs.vx[j] = s.discs.vx[i];
+        out.discs.vy[j] = s.discs.vy[i];
+        out.discs.omega[j] = s.discs.omega[i];
+      }
+  out.springs.clear();
+  out.cell.lx *= k;
+  out.cell.ly *= k;
+  return out;
+}
+
+class KeepLast : public RunObserver {
+ public:
+  void on_checkpoint(const Snapshot& s) override { last = s; }
+  Snapshot last;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options opt = parse(argc, argv);
+  const Scene scene = load(opt.scene);
+  // 1. Prepare the packing with the scene's stages before its shear stage.
+  Scene prep = scene;
+  prep.protocol.clear();
+  Stage shear_stage;
+  for (const auto& st : scene.protocol) {
+    if (st.kind == StageKind::shear) {
+      shear_stage = st;
+      break;
+    }
+    prep.protocol.push_back(st);
+  }
+  prep.output = {};
+  KeepLast keep;
+  CancelToken cancel;
+  EngineOptions engine;
+  engine.threads = opt.threads;
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation preparation(prep, engine);
+  const RunResult pr = preparation.run(keep, cancel);
+  if (pr.status != RunStatus::succeeded) {
+    std::fprintf(stderr, "preparation failed: %s\n", pr.failure ? pr.failure->message.c_str() : "");
+    return 1;
+  }
+  const double prep_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Snapshot packing = replicate(keep.last, opt.replicate);
+  std::printf("scene %s: %zu discs after %dx%d replication, prepared in %.2f s (%lld steps)\n",
+              scene.name.c_str(), packing.discs.size(), opt.replicate, opt.replicate, prep_s,
+              static_cast<long long>(pr.cursor.step));
+
+  // 2. Time the shear stage, per contact model.
+  for (const auto& model : opt.models) {
+    Scene run = scene;
+    shear_stage.strain.reset();
+    shear_stage.steps = opt.steps;
+    run.protocol = {shear_stage};
+    run.output = {};
+    run.output.observables_every = Interval{IntervalUnit::steps, 1e12};
+    if (model == "frictionless") {
+      run.contact.tangential.reset();
+      run.contact.rolling.reset();
+      run.contact.rotation_threshold.reset();
+    }
+    std::vector<double> seconds;
+    for (int r = 0; r < opt.repeat; ++r) {
+      Simulation sim(run, packing, true, engine);
+      RunObserver none;
+      const auto a = std::chrono::steady_clock::now();
+      const RunResult res = sim.run(none, cancel);
+      seconds.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      if (res.status != RunStatus::succeeded) {
+        std::fprintf(stderr, "%s run failed: %s\n", model.c_str(),
+                     res.failure ? res.failure->message.c_str() : "");
+        return 1;
+      }
+    }
+    std::sort(seconds.begin(), seconds.end());
+    const double median = seconds[seconds.size() / 2];
+    const double rate = double(packing.discs.size()) * double(opt.steps) / median;
+    std::printf(
+        "shearcell %-12s N=%zu steps=%lld threads=%d: median %.3f s of %d, %.3e particle-steps/s\n",
+        model.c_str(), packing.discs.size(), static_cast<long long>(opt.steps), opt.threads, median,
+        opt.repeat, rate);
+  }
+  return 0;
+}
