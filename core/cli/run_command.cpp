@@ -152,7 +152,7 @@ int run_command(const std::vector<std::string>& args) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-  nlohmann::json summary;
+  nlohmann::ordered_json summary;  // in the order a reader scans it: status first
   summary["status"] = to_string(result.status);
   summary["scene"] = scene.name;
   summary["trajectory"] = *out;

@@ -22,3 +22,13 @@ add_test(NAME io_h5md_layout
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_h5md_layout.py
           $<TARGET_FILE:io_frame_writer_helper> ${CMAKE_CURRENT_BINARY_DIR}/layout)
 set_tests_properties(io_h5md_layout PROPERTIES TIMEOUT 60)
+
+# The shearcell program end to end (exit codes, validation, restart bit-identity, SIGINT).
+if(TARGET shearcell)
+  foreach(case usage validate restart packing sigint)
+    add_test(NAME io_cli_${case}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py $<TARGET_FILE:shearcell>
+              ${CMAKE_CURRENT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_BINARY_DIR}/cli_${case} ${case})
+    set_tests_properties(io_cli_${case} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()
