@@ -72,6 +72,43 @@ TEST(RunAnalysis, CriticalStateAveragesAndTransientHardness) {
   EXPECT_FALSE(j.contains("transient_reason"));
 }
 
+TEST(RunAnalysis, JsonHasTheContractKeys) {
+  RunAnalysis a;
+  a.add_record(compress_record());
+  std::mt19937_64 rng(1);
+  for (const auto& r : hardening_run(6)) {
+    a.add_record(r);
+    std::vector<ContactForce> c(200);
+    for (auto& f : c) {
+      f.normal_force = std::exponential_distribution<double>(1.0)(rng);
+      f.tangential_force = std::exponential_distribution<double>(2.0)(rng);
+      f.rolling_torque = std::exponential_distribution<double>(3.0)(rng);
+    }
+    a.add_contact_forces(r, c);
+  }
+  const nlohmann::json j = to_json(a.finish());
+  for (const char* k : {"reached", "strain_begin", "strain_end", "records", "reason"}) {
+    EXPECT_TRUE(j["critical_state"].contains(k)) << k;
+  }
+  for (const std::string& name : averaged_observables()) {
+    ASSERT_TRUE(j["averages"].contains(name)) << name;
+    for (const char* k : {"mean", "error", "stddev", "samples"}) {
+      EXPECT_TRUE(j["averages"][name][k].is_number()) << name << "." << k;
+    }
+  }
+  for (const char* d : {"normal_force", "tangential_force", "rolling_torque"}) {
+    for (const char* k : {"alpha", "alpha_error", "beta", "beta_error", "samples"}) {
+      EXPECT_TRUE(j["distributions"][d][k].is_number()) << d << "." << k;
+    }
+    EXPECT_TRUE(j["distributions"][d]["x"].is_array());
+    EXPECT_EQ(j["distributions"][d]["x"].size(), j["distributions"][d]["density"].size());
+  }
+  EXPECT_TRUE(j["velocity_profile"]["y_over_l"].is_array());
+  EXPECT_TRUE(j["velocity_profile"]["vx_over_v"].is_array());
+  EXPECT_TRUE(j["transient_hardness"].is_number());
+  EXPECT_TRUE(j["peak_q_over_p"].is_number());
+}
+
 TEST(RunAnalysis, HardnessOverTheFirstPartOfTheRise) {
   // q/p = 0.3 (1 - exp(-strain / 0.05)): the initial slope is 6, the secant to the peak
   // much less; fitting only the first 20% of the rise gets close to the initial slope.
