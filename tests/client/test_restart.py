@@ -47,4 +47,6 @@ def test_stream_resumes_across_a_daemon_restart(make_daemon) -> None:
     history = list(job.stream())
     assert seqs == [e.seq for e in history], "the resumed stream missed events of the log"
     assert [e.type for e in seen] == [e.type for e in history]
+    running = [e for e in history if e.type == "state" and e.data.get("state") == "running"]
+    assert len(running) >= 2, "the log does not say that the job resumed after the restart"
     assert job.status()["state"] == "succeeded"

@@ -316,23 +316,42 @@ def cmd_analysis(args: argparse.Namespace) -> int:
         return EXIT_OK
     window = doc.get("window") or doc.get("critical_state") or {}
     if window:
-        print("critical state: " + ("reached" if window.get("reached") else "not reached")
-              + (f" over strain {window.get('strain_begin'):.4g}..{window.get('strain_end'):.4g}"
-                 if isinstance(window.get("strain_begin"), (int, float)) and isinstance(window.get("strain_end"), (int, float)) else "")
+        reached = bool(window.get("reached"))
+        span = ""
+        if reached and _is_number(window.get("strain_begin")) and _is_number(window.get("strain_end")):
+            span = f" over strain {window['strain_begin']:.4g}..{window['strain_end']:.4g}"
+        print("critical state: " + ("reached" if reached else "not reached") + span
               + (f" ({window['reason']})" if window.get("reason") else ""))
     averages = doc.get("averages") or {}
     for name, est in sorted(averages.items()):
-        if isinstance(est, Mapping) and isinstance(est.get("mean"), (int, float)):
-            err = est.get("error")
-            print(f"  {name:<26} {est['mean']:.5g}" + (f" ± {err:.2g}" if isinstance(err, (int, float)) else ""))
+        if isinstance(est, Mapping) and _is_number(est.get("mean")):
+            print(f"  {name:<26} {_estimate(est['mean'], est.get('error'))}")
     for key in ("normal_force", "tangential_force", "rolling_torque"):
         dist = doc.get(key) or (doc.get("distributions") or {}).get(key)
-        if isinstance(dist, Mapping) and "alpha" in dist:
-            print(f"  P({key}): alpha={dist.get('alpha'):.3g} ± {dist.get('alpha_error', 0):.2g}, "
-                  f"beta={dist.get('beta'):.3g} ± {dist.get('beta_error', 0):.2g}")
+        if not isinstance(dist, Mapping):
+            continue
+        if _is_number(dist.get("alpha")) and _is_number(dist.get("beta")):
+            print(f"  P({key}): alpha = {_estimate(dist.get('alpha'), dist.get('alpha_error'))}, "
+                  f"beta = {_estimate(dist.get('beta'), dist.get('beta_error'))}"
+                  f" ({dist.get('samples', '?')} contacts)")
+        elif dist.get("reason"):
+            print(f"  P({key}): {dist['reason']}")
+    for key in ("peak_q_over_p", "transient_hardness"):
+        if _is_number(doc.get(key)):
+            print(f"  {key:<26} {doc[key]:.5g}")
     if not window and not averages:
         _print_json(doc)
     return EXIT_OK
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _estimate(mean: Any, error: Any) -> str:
+    """'0.123 ± 0.004', or the mean alone when the error is unknown."""
+    text = f"{mean:.5g}" if _is_number(mean) else "-"
+    return text + (f" ± {error:.2g}" if _is_number(error) else "")
 
 
 def cmd_cancel(args: argparse.Namespace) -> int:
@@ -395,9 +414,19 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
+    try:
+        return _plot(args)
+    except ValueError as exc:  # the figures' "no data to plot"
+        raise ShearcellError(f"nothing to plot for {args.target}: {exc}") from exc
+
+
+def _plot(args: argparse.Namespace) -> int:
     from . import plots
 
     target = Path(args.target)
+    looks_like_file = os.sep in args.target or target.suffix.lower() in (".h5", ".hdf5")
+    if looks_like_file and not target.is_file():
+        raise ShearcellError(f"no such trajectory file: {target}")
     if target.is_file():
         written = plots.plot_trajectory_file(target, args.out)
     else:

@@ -206,6 +206,11 @@ def _find(doc: Mapping[str, Any], name: str) -> Optional[Mapping[str, Any]]:
     return None
 
 
+def _bins(dist: Mapping[str, Any]) -> Optional[Sequence[float]]:
+    """Bin centres of a distribution (``x`` in the service's analysis)."""
+    return dist.get("x") or dist.get("bin_centers")
+
+
 DISTRIBUTIONS = (("normal_force", "f_n/<f_n>"), ("tangential_force", "|f_t|/<|f_t|>"),
                  ("rolling_torque", "|M_r|/<|M_r|>"))
 
@@ -214,19 +219,21 @@ def plot_force_distributions(analysis: Mapping[str, Any], out: PathLike) -> Path
     """P(f/<f>) on log scale for each distribution the analysis holds, with α, β."""
     np = _np()
     found = [(name, label, _find(analysis, name)) for name, label in DISTRIBUTIONS]
-    found = [(n, l, d) for n, l, d in found if d and d.get("bin_centers") and d.get("density")]
+    found = [(n, l, d) for n, l, d in found if d and _bins(d) and d.get("density")]
     if not found:
         raise ValueError("the analysis holds no force distributions")
     fig = _figure()
     ax = fig.add_subplot(1, 1, 1)
     for name, label, dist in found:
-        x = np.asarray(dist["bin_centers"], dtype=float)
+        x = np.asarray(_bins(dist), dtype=float)
         p = np.asarray(dist["density"], dtype=float)
+        n = min(len(x), len(p))
+        x, p = x[:n], p[:n]
         keep = p > 0
         text = label
         if isinstance(dist.get("alpha"), (int, float)) and isinstance(dist.get("beta"), (int, float)):
             text += f"  α={dist['alpha']:.2f} β={dist['beta']:.2f}"
-        ax.semilogy(x[keep], p[keep], "o-", ms=3, lw=1, label=text)
+        ax.loglog(x[keep], p[keep], "o-", ms=3, lw=1, label=text)
     ax.set_xlabel("x = f/<f>")
     ax.set_ylabel("P(x)")
     ax.grid(alpha=0.3, which="both")
