@@ -163,7 +163,9 @@ TEST(RunAnalysis, ForceDistributionsOverTheCriticalState) {
   EXPECT_NEAR(s.tangential_force.alpha, model.alpha, 3 * s.tangential_force.alpha_error + 0.01);
   EXPECT_NEAR(s.tangential_force.beta, model.beta, 3 * s.tangential_force.beta_error + 0.02);
   EXPECT_EQ(s.rolling_torque.samples, 0);
-  EXPECT_FALSE(s.rolling_torque.reason.empty());
+  EXPECT_EQ(s.rolling_torque.reason,
+            "all " + std::to_string(s.window.records) +
+                " output steps had only zero values (is the law in the scene?)");
   const std::string dump = to_json(s).dump();
   EXPECT_EQ(dump.find("nan"), std::string::npos);
 }

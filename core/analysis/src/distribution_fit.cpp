@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "shearcell/analysis/linear_fit.h"
@@ -55,7 +56,10 @@ Distribution fit_distribution(const ForceHistogram& h, const DistributionFitOpti
     }
   }
   if (d.samples == 0) {
-    d.reason = "no contacts recorded";
+    d.reason = h.zero_records() > 0
+                   ? "all " + std::to_string(h.zero_records()) +
+                         " output steps had only zero values (is the law in the scene?)"
+                   : "no contacts recorded";
     return d;
   }
   Exponent e{};

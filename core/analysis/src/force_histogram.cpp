@@ -28,7 +28,10 @@ bool ForceHistogram::add_normalised(std::span<const double> magnitudes) {
   double sum = 0;
   for (double f : magnitudes) sum += std::abs(f);
   const double mean = sum / static_cast<double>(magnitudes.size());
-  if (!(mean > 0) || !std::isfinite(mean)) return false;
+  if (!(mean > 0) || !std::isfinite(mean)) {
+    if (mean == 0) ++zero_records_;
+    return false;
+  }
   for (double f : magnitudes) add(std::abs(f) / mean);
   ++records_;
   return true;
@@ -38,6 +41,7 @@ void ForceHistogram::merge(const ForceHistogram& other) {
   for (std::size_t k = 0; k < kBins; ++k) counts_[k] += other.counts_[k];
   total_ += other.total_;
   records_ += other.records_;
+  zero_records_ += other.zero_records_;
 }
 
 double ForceHistogram::lower_edge(std::size_t bin) {

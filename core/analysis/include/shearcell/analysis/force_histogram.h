@@ -36,6 +36,8 @@ class ForceHistogram {
   std::int64_t count(std::size_t bin) const { return counts_[bin]; }
   std::int64_t total() const { return total_; }  ///< every sample, binned or not
   std::int64_t records() const { return records_; }
+  /// Output steps whose contacts all had zero magnitude (left out, see add_normalised).
+  std::int64_t zero_records() const { return zero_records_; }
   /// Probability density of bin: count / (total x width).
   double density(std::size_t bin) const;
 
@@ -43,6 +45,7 @@ class ForceHistogram {
   std::array<std::int64_t, kBins> counts_{};
   std::int64_t total_ = 0;
   std::int64_t records_ = 0;
+  std::int64_t zero_records_ = 0;
 };
 
 }  // namespace shearcell::analysis
