@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import socket
+import time
 
 import pytest
 
@@ -98,3 +100,44 @@ def test_connection_refused_names_the_url() -> None:
     assert result.returncode == 3
     assert url in result.stderr and "refused" in result.stderr
     assert result.stderr.count("\n") == 1, "one clear line"
+
+
+def test_limits_queue_full_and_stream_cap(make_daemon, tmp_path) -> None:
+    from scenes import long_scene
+
+    daemon = make_daemon(["--max-queue", "1", "--max-particles", "100", "--max-streams", "1"], workers=1)
+    client = daemon.client()
+    big = small_scene()
+    big["particles"]["count"] = 200
+    with pytest.raises(shearcell.ShearcellError) as info:
+        client.submit(big)
+    assert info.value.status in (413, 422)
+    assert info.value.limit and info.value.limit.get("name") == "max_particles"
+    assert info.value.limit.get("value") == 100
+
+    running = client.submit(long_scene())
+    jobs = [running]
+    try:
+        stream = running.stream()
+        next(stream)  # holds the only stream slot
+        while running.status()["state"] == "queued":
+            time.sleep(0.05)
+        with pytest.raises(shearcell.ServiceUnavailable) as capped:
+            client.transport.request("GET", f"/v1/jobs/{running.id}/events",
+                                     headers={"Accept": "application/x-ndjson"}, stream=True)
+        assert capped.value.status == 503 and capped.value.retry_after is not None
+        stream.close()
+        jobs.append(client.submit(long_scene()))  # fills the queue of one
+        with pytest.raises(shearcell.ServiceUnavailable) as full:
+            client.submit(long_scene())
+        assert full.value.retry_after is not None and full.value.retry_after > 0
+        assert full.value.limit and full.value.limit.get("name") == "max_queue"
+        path = tmp_path / "scene.json"
+        path.write_text(json.dumps(long_scene()))
+        result = run_cli(["submit", str(path), "--url", daemon.url])
+        assert result.returncode == 8 and "503" in result.stderr
+    finally:
+        for job in jobs:
+            job.cancel()
+        for job in jobs:
+            job.wait(progress=False, timeout=60)
