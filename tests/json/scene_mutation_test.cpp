@@ -100,5 +100,14 @@ TEST(SceneMutation, AnInvalidBoundaryValueIsReportedOnce) {
   EXPECT_TRUE(has_error(errors, "/boundary/confining_pressure", "must be > 0, got -1"));
 }
 
+TEST(SceneMutation, AMissingBoundaryIsReportedOnce) {
+  auto doc = walls_scene();
+  doc.erase("boundary");
+  doc["output"] = {{"observables_every", {{"strain", 0.01}}}};
+  const auto errors = errors_of(doc);
+  EXPECT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_TRUE(has_error(errors, "/boundary", "required"));
+}
+
 }  // namespace
 }  // namespace shearcell::json::testing

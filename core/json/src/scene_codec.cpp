@@ -144,10 +144,12 @@ class SceneReader {
     } else {
       root.require("boundary", "an object with a type");
     }
+    // Stage rules depend on the boundary; without one they would only repeat its absence.
     const bool boundary_given = root.has("boundary");
     if (const auto* protocol = root.field("protocol")) {
-      if (boundary_given)
+      if (boundary_given) {
         scene.protocol = read_protocol(*protocol, root.pointer("protocol"), scene);
+      }
     } else {
       root.require("protocol", "a non-empty array of stages");
     }
@@ -156,7 +158,10 @@ class SceneReader {
     scene.integration = read_integration(integration ? *integration : empty_object,
                                          root.pointer("integration"), scene, form);
     if (const auto* output = root.field("output")) {
-      scene.output = read_output(*output, root.pointer("output"), scene.protocol);
+      const bool has_shear =
+          !boundary_given || std::any_of(scene.protocol.begin(), scene.protocol.end(),
+                                         [](const Stage& s) { return s.kind == StageKind::shear; });
+      scene.output = read_output(*output, root.pointer("output"), has_shear);
     }
   }
 
@@ -596,12 +601,10 @@ class SceneReader {
 
   // --- output --------------------------------------------------------------------------
 
-  Output read_output(const json& value, const std::string& pointer,
-                     const std::vector<Stage>& protocol) {
+  /// has_shear: a strain interval is only meaningful when some stage shears.
+  Output read_output(const json& value, const std::string& pointer, bool has_shear) {
     ObjectReader r(value, pointer, errors_);
     Output output;
-    const bool has_shear = std::any_of(protocol.begin(), protocol.end(),
-                                       [](const Stage& s) { return s.kind == StageKind::shear; });
     const auto interval = [&](std::string_view name, std::initializer_list<IntervalUnit> units) {
       const auto* field = r.field(name);
       if (field == nullptr) return std::optional<Interval>{};
