@@ -590,8 +590,10 @@ class SceneReader {
     for (const Stage& stage : scene.protocol) {
       if (stage.contact && stage.contact->normal.model == NormalModel::hertz) any_hertz = true;
     }
-    if (!any_hertz || integration.characteristic_overlap || boundary_names_.confining_pressure ||
-        form == ParticleForm::packing || form == ParticleForm::invalid) {
+    // Without a valid boundary type, the missing scale would only echo that error.
+    if (!any_hertz || !boundary_names_.type || integration.characteristic_overlap ||
+        boundary_names_.confining_pressure || form == ParticleForm::packing ||
+        form == ParticleForm::invalid) {
       return false;
     }
     return std::none_of(
