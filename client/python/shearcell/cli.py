@@ -264,6 +264,19 @@ def cmd_status(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _advance(progress: Mapping[str, Any], record: Mapping[str, Any]) -> Dict[str, Any]:
+    """The progress object moved on to an observable record's step, stage and strain.
+
+    The service's own fraction and ETA refer to the older progress event, so they are
+    dropped and the fraction is recomputed from strain (or steps) against the target.
+    """
+    out = {k: v for k, v in progress.items() if k not in ("fraction", "eta_s")}
+    for key in ("step", "stage", "strain"):
+        if record.get(key) is not None:
+            out[key] = record[key]
+    return out
+
+
 def cmd_watch(args: argparse.Namespace) -> int:
     client = _client(args)
     job = client.get_job(args.id)
@@ -272,10 +285,15 @@ def cmd_watch(args: argparse.Namespace) -> int:
     state = job.state
     progress: Dict[str, Any] = dict(job.progress)
 
+    def say(line: str, stream: Any = sys.stdout) -> None:
+        """A line above the bar: erase the bar, print, draw the bar again."""
+        bar.clear()
+        print(line, file=stream, flush=True)
+        bar.update(progress, state, force=True)
+
     def reconnecting(error: BaseException) -> None:
         if not args.json:
-            bar.close()
-            print(f"shearcell: {error}; reconnecting", file=sys.stderr)
+            say(f"shearcell: {error}; reconnecting", sys.stderr)
 
     with job.stream(on_reconnect=reconnecting) as events:
         for event in events:
@@ -284,19 +302,18 @@ def cmd_watch(args: argparse.Namespace) -> int:
                 continue
             if event.type == "state":
                 state = event.data.get("state", state)
-                bar.close()
-                print(f"state: {state}" + (f" ({event.data['reason']})" if event.data.get("reason") else ""), flush=True)
+                say(f"state: {state}" + (f" ({event.data['reason']})" if event.data.get("reason") else ""))
             elif event.type == "progress":
-                progress = event.data
+                progress = dict(event.data)
                 bar.update(progress, state)
             elif event.type == "observables":
-                bar.close()
-                print(_observables_line(event.data), flush=True)
-                bar.update(progress, state, force=True)
+                # Records come more often than progress events in fast runs: they carry
+                # the current stage and strain, so the bar follows them too.
+                progress = _advance(progress, event.data)
+                say(_observables_line(event.data))
             elif event.type == "log" and event.data.get("message"):
-                bar.close()
-                print(f"log: {event.data['message']}", flush=True)
-    bar.close()
+                say(f"log: {event.data['message']}")
+    bar.clear()
     doc = job.status()
     if not args.json:
         print(f"{job.id} {doc.get('state')}")

@@ -123,6 +123,15 @@ class ProgressBar:
         self._last_draw = now
         self._drawn = True
 
+    def clear(self) -> None:
+        """Erase the bar so that a log line can be printed in its place (redraw with update)."""
+        if not self.enabled or not self._drawn:
+            return
+        self.stream.write("\r" + " " * len(self._last_line) + "\r")
+        self.stream.flush()
+        self._last_line = ""
+        self._drawn = False
+
     def close(self, progress: Optional[Mapping[str, Any]] = None, state: Optional[str] = None) -> None:
         if not self.enabled:
             return
