@@ -12,7 +12,7 @@ import json
 import os
 import sys
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence
 
 from . import __version__
 from .client import DEFAULT_URL, Client, tag_filter
@@ -32,7 +32,7 @@ from .errors import (
     Unauthorized,
     UnsupportedMediaType,
 )
-from .job import TERMINAL_STATES, Job, describe_failure
+from .job import TERMINAL_STATES, describe_failure
 from .progress import ProgressBar, describe_progress, progress_fraction
 from .trajectory import MissingDependency
 

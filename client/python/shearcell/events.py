@@ -22,7 +22,6 @@ from .errors import (
     ProtocolError,
     ServerError,
     ServiceUnavailable,
-    ShearcellError,
 )
 from .transport import Response, Transport
 
