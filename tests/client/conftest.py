@@ -55,8 +55,10 @@ class Daemon:
 
     def start(self, port: Optional[int] = None, timeout: float = 30.0) -> "Daemon":
         if not self.binary.exists():
+            others = sorted(str(p) for p in REPO.glob("build*/bin/shearcelld"))
+            hint = f" (found {', '.join(others)})" if others else ""
             pytest.fail(f"shearcelld not found at {self.binary}: build it (cmake --build build) "
-                        "or set SHEARCELL_DAEMON", pytrace=False)
+                        f"or set SHEARCELL_DAEMON{hint}", pytrace=False)
         self.starts += 1
         log_path = self.log_dir / f"shearcelld-{self.starts}.stderr"
         self.log_path = log_path

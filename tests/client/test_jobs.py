@@ -96,6 +96,8 @@ def test_cancel_a_running_job(client: shearcell.Client) -> None:
     for event in job.stream():
         if event.type == "progress" or event.type == "observables":
             break
+    with pytest.raises(shearcell.Conflict):
+        job.delete()  # only finished jobs can be forgotten
     answer = job.cancel()
     assert answer.get("state") in {"cancelling", "cancelled"}
     doc = job.wait(progress=False, timeout=60)
@@ -156,3 +158,17 @@ def test_sweep_runs_one_job_per_value_and_seed(client: shearcell.Client) -> None
     assert {float(r["value"]) for r in sweep.table} == {0.1, 0.5}
     again = client.get_sweep(sweep.id)
     assert again.state == sweep.state
+
+
+def test_delete_forgets_a_finished_job(client: shearcell.Client) -> None:
+    job = client.submit(small_scene(0.01))
+    job.wait(progress=False, timeout=120)
+    job.delete()
+    with pytest.raises(shearcell.NotFound):
+        job.status()
+
+
+def test_service_endpoints(client: shearcell.Client) -> None:
+    assert client.health()
+    info = client.service_info()
+    assert isinstance(info, dict) and info
