@@ -7,6 +7,7 @@
 #include "command_line.h"
 #include "commands.h"
 #include "exit_code.h"
+#include "shearcell/io/trajectory_writer.h"
 
 #ifndef SHEARCELL_VERSION_STRING
 #define SHEARCELL_VERSION_STRING "unknown"
@@ -30,6 +31,7 @@ const char* const main_usage =
 
 int main(int argc, char** argv) {
   using namespace shearcell::cli;
+  shearcell::io::keep_freed_memory_in_process();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     std::fputs(main_usage, stderr);

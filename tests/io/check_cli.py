@@ -118,8 +118,14 @@ def case_restart():
         check(json.loads(a.stdout)["status"] == "cancelled", "status cancelled")
         b = run("run", SCENE, "--resume", out)
         check(b.returncode == 0, f"resumed run exits 0: {b.stderr[-400:]}")
-        check(json.loads(b.stdout)["state_hash"] == summary["state_hash"],
+        resumed = json.loads(b.stdout)
+        check(resumed["state_hash"] == summary["state_hash"],
               f"state hash after resume at {stop} equals the uninterrupted run's")
+        # The analysis is re-fed from the trajectory (records, frames); contact-force
+        # distributions only cover the resumed part (documented), the rest must agree.
+        for key in ("critical_state", "averages", "velocity_profile", "peak_q_over_p"):
+            check(resumed["analysis"].get(key) == summary["analysis"].get(key),
+                  f"analysis {key} after resume at {stop}")
         compare_files(os.path.join(work, "full.h5"), os.path.join(work, out),
                       f"trajectory resumed at {stop}")
         compare_files(os.path.join(work, "full.h5.ckpt"), os.path.join(work, out + ".ckpt"),

@@ -43,11 +43,11 @@ Snapshot make_snapshot(std::size_t n, int salt) {
 }
 
 void expect_identical(const Snapshot& a, const Snapshot& b) {
-  for (auto m : {&DiscState::x, &DiscState::y, &DiscState::vx, &DiscState::vy, &DiscState::angle,
-                 &DiscState::omega, &DiscState::fx, &DiscState::fy, &DiscState::torque,
-                 &DiscState::contact_torque, &DiscState::normal_sum, &DiscState::radius,
-                 &DiscState::mass, &DiscState::inertia, &DiscState::inv_mass,
-                 &DiscState::inv_inertia}) {
+  for (auto m :
+       {&DiscState::x, &DiscState::y, &DiscState::vx, &DiscState::vy, &DiscState::angle,
+        &DiscState::omega, &DiscState::fx, &DiscState::fy, &DiscState::torque,
+        &DiscState::contact_torque, &DiscState::normal_sum, &DiscState::radius, &DiscState::mass,
+        &DiscState::inertia, &DiscState::inv_mass, &DiscState::inv_inertia}) {
     EXPECT_TRUE(same_bits(a.discs.*m, b.discs.*m));
   }
   EXPECT_EQ(a.discs.blocked, b.discs.blocked);

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "io_fixtures.h"
@@ -102,9 +103,10 @@ TEST(IoErrors, MissingOrUnwritableDirectory) {
   TempDir dir;
   const std::string file = dir.file("plain");
   std::ofstream(file) << "x";
-  expect_message(
-      error_of([&] { TrajectoryWriter(file + "/run.h5", make_header(2, BoundaryType::walls, {})); }),
-      file + "/run.h5", "not a directory");
+  expect_message(error_of([&] {
+                   TrajectoryWriter(file + "/run.h5", make_header(2, BoundaryType::walls, {}));
+                 }),
+                 file + "/run.h5", "not a directory");
   // Permissions stop everyone but root; /proc stops root as well.
   const std::string proc = "/proc/run.h5";
   const std::string msg =
@@ -112,6 +114,21 @@ TEST(IoErrors, MissingOrUnwritableDirectory) {
   if (std::getenv("SHEARCELL_PRINT_MESSAGES")) std::printf("%s\n", msg.c_str());
   EXPECT_NE(msg.find(proc), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot create"), std::string::npos) << msg;
+}
+
+TEST(IoErrors, ReadOnlyDirectory) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes anywhere; /proc covers it above";
+  TempDir dir;
+  const std::filesystem::path ro = dir.path() / "ro";
+  std::filesystem::create_directory(ro);
+  std::filesystem::permissions(
+      ro, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  const std::string path = (ro / "run.h5").string();
+  expect_message(error_of([&] { TrajectoryWriter(path, make_header(2, BoundaryType::walls, {})); }),
+                 path, "is not writable");
+  expect_message(error_of([&] { write_checkpoint((ro / "c.ckpt").string(), {}, "{}"); }),
+                 (ro / "c.ckpt").string(), "is not writable");
+  std::filesystem::permissions(ro, std::filesystem::perms::owner_all);
 }
 
 TEST(IoErrors, DiskFull) {

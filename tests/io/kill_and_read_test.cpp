@@ -53,8 +53,8 @@ TEST(KillAndRead, FramesReportedBeforeSigkillAreComplete) {
 
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
   ASSERT_GE(f, 0);
-  const auto steps = read_dataset<std::int64_t>(f, "/particles/discs/position/step",
-                                                H5T_NATIVE_INT64);
+  const auto steps =
+      read_dataset<std::int64_t>(f, "/particles/discs/position/step", H5T_NATIVE_INT64);
   const auto pos = read_dataset<double>(f, "/particles/discs/position/value", H5T_NATIVE_DOUBLE);
   ASSERT_GE(static_cast<long>(steps.size()), complete);
   ASSERT_GE(static_cast<long>(pos.size() / 400), complete);

@@ -1,7 +1,10 @@
 #include "shearcell/io/run_recorder.h"
 
+#include <algorithm>
+
 #include "shearcell/io/checkpoint_file.h"
 #include "shearcell/io/trajectory_writer.h"
+#include "trajectory_reader.h"
 
 #ifndef SHEARCELL_VERSION_STRING
 #define SHEARCELL_VERSION_STRING "unknown"
@@ -33,7 +36,42 @@ struct RunRecorder::Impl {
   analysis::RunAnalysis* analysis;
   std::unique_ptr<TrajectoryWriter> writer;
   std::optional<ObservableRecord> last_record;
+
+  void refeed_analysis(const std::string& path, const RunCursor& c);
 };
+
+// Records and frames go back in the order the engine emitted them (at one step, the record
+// before the frame), so the analysis sees what it saw in the uninterrupted run. Contact
+// forces of steps before the checkpoint are not in the trajectory (only frames' are) and
+// are not replayed: the force distributions of a resumed run cover the part after it.
+void RunRecorder::Impl::refeed_analysis(const std::string& path, const RunCursor& c) {
+  if (c.observables_written <= 0) return;
+  const TrajectoryReader reader(path);
+  std::vector<ObservableRecord> records = reader.observables(c.observables_written);
+  for (ObservableRecord& r : records) {
+    const auto k = static_cast<std::size_t>(r.stage_index);
+    if (k < scene.protocol.size()) r.stage = to_string(scene.protocol[k].kind);
+  }
+  const auto fields = reader.frame_fields();
+  const bool velocities = std::find(fields.begin(), fields.end(), "velocity") != fields.end();
+  const std::int64_t frames = velocities ? std::min(c.frames_written, reader.frame_count()) : 0;
+  const std::vector<std::int64_t> steps =
+      frames > 0 ? reader.frame_steps() : std::vector<std::int64_t>{};
+  const std::vector<double> times = frames > 0 ? reader.frame_times() : std::vector<double>{};
+  std::size_t next = 0;
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const std::int64_t step = steps[static_cast<std::size_t>(f)];
+    while (next < records.size() && records[next].step <= step)
+      analysis->add_record(records[next++]);
+    if (next == 0) continue;
+    const Snapshot s = reader.frame(f);
+    analysis->add_frame(
+        Frame{f, step, times[static_cast<std::size_t>(f)], s.discs, s.cell, nullptr},
+        records[next - 1]);
+  }
+  while (next < records.size()) analysis->add_record(records[next++]);
+  last_record = records.back();
+}
 
 RunRecorder::RunRecorder(const Scene& scene, RecorderOptions options, RunObserver* downstream,
                          analysis::RunAnalysis* analysis)
@@ -54,16 +92,9 @@ void RunRecorder::on_start(const RunInfo& info) {
   if (!path.empty()) {
     if (m.options.resume_from) {
       const RunCursor& c = *m.options.resume_from;
-      // The analysis starts empty in this process: give it the records logged before the
+      // The analysis starts empty in this process: give it what was logged before the
       // checkpoint, read back before the writer reopens the file.
-      if (m.analysis && c.observables_written > 0) {
-        for (ObservableRecord r : read_trajectory_observables(path, c.observables_written)) {
-          const auto k = static_cast<std::size_t>(r.stage_index);
-          if (k < m.scene.protocol.size()) r.stage = to_string(m.scene.protocol[k].kind);
-          m.analysis->add_record(r);
-          m.last_record = r;
-        }
-      }
+      if (m.analysis) m.refeed_analysis(path, c);
       m.writer = TrajectoryWriter::reopen_for_resume(path, c.frames_written, c.observables_written);
     } else {
       TrajectoryHeader h;

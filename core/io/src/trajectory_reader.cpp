@@ -66,6 +66,11 @@ std::vector<std::int64_t> TrajectoryReader::frame_steps() const {
   return ds.read<std::int64_t>(0, static_cast<hsize_t>(frames_));
 }
 
+std::vector<double> TrajectoryReader::frame_times() const {
+  auto ds = ExtendableDataset::open(file_.id(), kDiscs + "/cell/time", ctx_);
+  return ds.read<double>(0, static_cast<hsize_t>(frames_));
+}
+
 Snapshot TrajectoryReader::frame(std::int64_t index) const {
   if (index < 0) index += frames_;
   if (frames_ == 0 || index < 0 || index >= frames_) {

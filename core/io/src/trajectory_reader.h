@@ -28,6 +28,7 @@ class TrajectoryReader {
   /// Discs (time-independent data and frame `index`, negative counts from the end), cell.
   Snapshot frame(std::int64_t index) const;
   std::vector<std::int64_t> frame_steps() const;
+  std::vector<double> frame_times() const;
   std::vector<ObservableRecord> observables(std::int64_t limit) const;
 
  private:

@@ -1,6 +1,9 @@
 #include "shearcell/io/trajectory_writer.h"
 
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -82,6 +85,13 @@ void write_whole(const H5Handle& dset, hid_t type, const void* data, const std::
 }
 
 }  // namespace
+
+void keep_freed_memory_in_process() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);   // zlib's state comes from the heap, not mmap
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);  // and the heap keeps it for the next chunk
+#endif
+}
 
 struct TrajectoryWriter::Impl {
   H5ErrorContext ctx;

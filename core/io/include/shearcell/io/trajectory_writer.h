@@ -34,6 +34,14 @@ struct TrajectoryHeader {
   std::string author;     ///< /h5md/author name; "" = the user running the process
 };
 
+/// Keeps freed heap memory in the process (glibc mallopt). zlib allocates and frees about
+/// 270 KiB of state for every compressed chunk, and glibc by default hands that back to the
+/// kernel each time (brk shrink, TLB flush, page faults), which costs more than the
+/// compression itself: about 3x the recorder's time in bench/trajectory_overhead. It changes
+/// the allocator of the whole process, so the library never calls it: programs that write
+/// trajectories call it once at start (the CLI does). Idempotent; a no-op off glibc.
+void keep_freed_memory_in_process();
+
 class TrajectoryWriter {
  public:
   /// Creates (truncating) `path`. Throws IoError with a clear message on failure.
