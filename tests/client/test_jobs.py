@@ -156,6 +156,9 @@ def test_sweep_runs_one_job_per_value_and_seed(client: shearcell.Client) -> None
     assert {float(e["value"]) for e in doc["jobs"]} == {0.1, 0.5}
     assert len(sweep.table) == 2
     assert {float(r["value"]) for r in sweep.table} == {0.1, 0.5}
+    members = sweep.members
+    assert sorted(float(m.value) for m in members) == [0.1, 0.5]
+    assert all(m.job.status()["state"] in TERMINAL_STATES for m in members)
     again = client.get_sweep(sweep.id)
     assert again.state == sweep.state
 

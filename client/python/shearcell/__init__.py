@@ -26,7 +26,7 @@ from .errors import (  # noqa: E402  (the version must exist before transport im
 )
 from .events import Event  # noqa: E402
 from .job import Job, TERMINAL_STATES  # noqa: E402
-from .sweep import Sweep  # noqa: E402
+from .sweep import Sweep, SweepMember  # noqa: E402
 from .client import Client  # noqa: E402
 
 __all__ = [
@@ -34,6 +34,7 @@ __all__ = [
     "Client",
     "Job",
     "Sweep",
+    "SweepMember",
     "Event",
     "TERMINAL_STATES",
     "ShearcellError",

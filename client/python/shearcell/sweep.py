@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Any, Dict, List, Optional
 
 from .errors import ConnectionFailed, ProtocolError, ServiceUnavailable
@@ -11,7 +12,16 @@ from .job import TERMINAL_STATES, Job
 from .progress import ProgressBar
 from .transport import Transport
 
-__all__ = ["Sweep"]
+__all__ = ["Sweep", "SweepMember"]
+
+
+@dataclass(frozen=True)
+class SweepMember:
+    """One job of a sweep with the parameter value and seed it runs."""
+
+    value: Any
+    seed: Optional[int]
+    job: Job
 
 
 class Sweep:
@@ -39,15 +49,19 @@ class Sweep:
         return self.document.get("parameter")
 
     @property
-    def jobs(self) -> List[Job]:
-        """The member jobs (value, seed in each Job's ``sweep_entry``)."""
+    def members(self) -> List[SweepMember]:
+        """One entry per job of the sweep, in submission order."""
         out = []
         for entry in self.document.get("jobs") or []:
-            job = Job(self._transport, str(entry.get("job_id") or entry.get("id")),
-                      {"id": entry.get("job_id") or entry.get("id"), "state": entry.get("state")})
-            job.sweep_entry = dict(entry)  # type: ignore[attr-defined]
-            out.append(job)
+            job_id = str(entry.get("job_id") or entry.get("id"))
+            job = Job(self._transport, job_id, {"id": job_id, "state": entry.get("state")})
+            out.append(SweepMember(value=entry.get("value"), seed=entry.get("seed"), job=job))
         return out
+
+    @property
+    def jobs(self) -> List[Job]:
+        """The member jobs (see ``members`` for their value and seed)."""
+        return [m.job for m in self.members]
 
     @property
     def table(self) -> List[Dict[str, Any]]:
