@@ -50,3 +50,23 @@ def test_stream_resumes_across_a_daemon_restart(make_daemon) -> None:
     running = [e for e in history if e.type == "state" and e.data.get("state") == "running"]
     assert len(running) >= 2, "the log does not say that the job resumed after the restart"
     assert job.status()["state"] == "succeeded"
+
+
+def test_wait_outlives_a_daemon_restart(make_daemon) -> None:
+    daemon = make_daemon()
+    job = daemon.client().submit(long_scene(strain=0.4))
+    outcome: list = []
+    waiter = threading.Thread(target=lambda: outcome.append(job.wait(progress=False, poll_interval=0.1,
+                                                                     timeout=120)))
+    for event in job.stream():
+        if event.type == "observables" and event.data.get("stage") == "shear":
+            break
+    waiter.start()
+    port = daemon.port
+    daemon.kill()
+    time.sleep(1.0)
+    daemon.start(port=port)
+    waiter.join(timeout=120)
+    assert outcome and outcome[0]["state"] == "succeeded"
+    running = [e for e in job.stream() if e.type == "state" and e.data.get("state") == "running"]
+    assert len(running) >= 2, "the daemon was not killed while the job ran"
