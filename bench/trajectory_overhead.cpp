@@ -85,6 +85,14 @@ class CountFrames : public RunObserver {
   int frames = 0, records = 0;
 };
 
+/// CPU time of this thread (user + system): on a loaded machine (other builds, other
+/// runs) wall-clock differences of a few percent drown in scheduling noise, CPU time less so.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 /// Times every callback of the observer it wraps: the recorder's own cost, free of the
 /// run-to-run noise of the engine (a busy 2-core machine varies by several percent).
 class Timed : public RunObserver {
@@ -108,25 +116,19 @@ class Timed : public RunObserver {
   void on_contact_forces(const ObservableRecord& r, const std::vector<ContactForce>& f) override {
     time([&] { inner_.on_contact_forces(r, f); });
   }
-  double seconds = 0;
+  double seconds = 0, cpu_seconds = 0;
 
  private:
   template <class F>
   void time(F&& f) {
     const auto a = std::chrono::steady_clock::now();
+    const double c = thread_cpu_seconds();
     f();
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    cpu_seconds += thread_cpu_seconds() - c;
   }
   RunObserver& inner_;
 };
-
-/// CPU time of this thread (user + system): on a loaded machine (other builds, other
-/// runs) wall-clock differences of a few percent drown in scheduling noise, CPU time less so.
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -182,7 +184,7 @@ int main(int argc, char** argv) {
   shear.steps = opt.steps;
   run.protocol = {shear};
   const std::string path = opt.dir + "/trajectory_overhead_" + std::to_string(::getpid()) + ".h5";
-  std::vector<double> bare, recorded, in_recorder, bare_cpu, recorded_cpu;
+  std::vector<double> bare, recorded, in_recorder, in_recorder_cpu, bare_cpu, recorded_cpu;
   CountFrames counts;
   for (int r = 0; r < opt.repeat; ++r) {
     for (int with_recorder = 0; with_recorder < 2; ++with_recorder) {
@@ -228,7 +230,11 @@ int main(int argc, char** argv) {
   std::printf("with recorder:    median %.3f s wall, %.3f s cpu, of %d\n", w, wc, opt.repeat);
   std::printf("overhead:         %.2f %% wall, %.2f %% cpu (difference of the medians)\n",
               100.0 * (w - b) / b, 100.0 * (wc - bc) / bc);
-  std::printf("in the recorder:  median %.3f s = %.2f %% of the bare run (its callbacks, timed)\n",
+  std::printf("in the recorder:  median %.3f s wall = %.2f %% of the bare run's wall time\n",
               median(in_recorder), 100.0 * median(in_recorder) / b);
+  std::printf(
+      "                  median %.3f s cpu  = %.2f %% of the bare run's cpu time "
+      "(its callbacks, timed: the figure to trust on a busy machine)\n",
+      median(in_recorder_cpu), 100.0 * median(in_recorder_cpu) / bc);
   return 0;
 }
