@@ -175,3 +175,13 @@ def test_service_endpoints(client: shearcell.Client) -> None:
     assert client.health()
     info = client.service_info()
     assert isinstance(info, dict) and info
+
+
+def test_observables_of_a_running_job_long_poll_to_its_end(client: shearcell.Client) -> None:
+    job = client.submit(small_scene(0.03))
+    records = job.observables(wait=5)  # starts while the job is queued or running
+    assert job.status()["state"] == "succeeded"
+    from_stream = [e.data["step"] for e in job.stream() if e.type == "observables"]
+    assert [r["step"] for r in records] == from_stream
+    partial = job.observables(after=0, follow=False)
+    assert len(partial) == len(records)
