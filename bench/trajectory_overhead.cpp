@@ -202,10 +202,13 @@ int main(int argc, char** argv) {
       const RunResult res = with_recorder ? sim.run(timed, cancel) : sim.run(none, cancel);
       if (with_recorder) {
         const auto f = std::chrono::steady_clock::now();
+        const double c = thread_cpu_seconds();
         recorder.finish();
         timed.seconds +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - f).count();
+        timed.cpu_seconds += thread_cpu_seconds() - c;
         in_recorder.push_back(timed.seconds);
+        in_recorder_cpu.push_back(timed.cpu_seconds);
       }
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
       const double cpu = thread_cpu_seconds() - cpu0;

@@ -34,10 +34,11 @@ constexpr hsize_t kSeriesChunk = 512;
 hsize_t contact_chunk(hsize_t discs) {
   return std::clamp<hsize_t>(2 * discs, 1024, 65536);
 }
-// Observables are buffered and written in batches; the batch is also flushed with every
-// frame and checkpoint, and at least this often.
-constexpr std::size_t kObservableBatch = 64;
-constexpr double kObservableFlushSeconds = 2.0;
+// Observables are buffered and written in batches: at most a second old (a live reader
+// lags by no more), at most 4096 records (memory), and with every frame and before every
+// checkpoint. A flush costs milliseconds; records can come thousands a second.
+constexpr std::size_t kObservableBatch = 4096;
+constexpr double kObservableFlushSeconds = 1.0;
 
 std::vector<std::string> scalar_names() {
   std::vector<std::string> names;
