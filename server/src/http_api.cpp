@@ -87,6 +87,18 @@ int nesting_depth(const std::string& text) {
   return max_depth;
 }
 
+// A POST without Content-Length (curl -X POST) is a valid empty body; the library would
+// refuse it with 400 or, through a content reader, wait for EOF.
+bool has_body(const Request& req) {
+  return (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0") ||
+         lower(req.get_header_value("Transfer-Encoding")).find("chunked") != std::string::npos;
+}
+
+// Reads and drops a body the route does not use, so the keep-alive stream stays in step.
+void drain_body(const Request& req, const httplib::ContentReader& reader) {
+  if (has_body(req)) reader([](const char*, std::size_t) { return true; });
+}
+
 // Reads the body itself (content reader) so that a form content type is not parsed as a
 // form by the library (which refuses such bodies beyond 8 KiB), then parses JSON.
 bool read_json_body(const Request& req, Response& res, const httplib::ContentReader& reader,
@@ -100,7 +112,7 @@ bool read_json_body(const Request& req, Response& res, const httplib::ContentRea
   }
   std::string body;
   bool too_large = false;
-  const bool ok = reader([&](const char* data, std::size_t n) {
+  const bool ok = !has_body(req) || reader([&](const char* data, std::size_t n) {
     if (body.size() + n > max_bytes) {
       too_large = true;
       return false;
@@ -348,9 +360,11 @@ void HttpApi::install(httplib::Server& server) {
   server.Delete(R"(/v1/jobs/([^/]+))", [this](const Request& req, Response& res) {
     send_result(res, jobs_.remove(req.matches[1]));
   });
-  server.Post(R"(/v1/jobs/([^/]+)/cancel)", [this](const Request& req, Response& res) {
-    send_result(res, jobs_.cancel(req.matches[1]));
-  });
+  server.Post(R"(/v1/jobs/([^/]+)/cancel)",
+              [this](const Request& req, Response& res, const httplib::ContentReader& reader) {
+                drain_body(req, reader);
+                send_result(res, jobs_.cancel(req.matches[1]));
+              });
   server.Get(R"(/v1/jobs/([^/]+)/log)", [this](const Request& req, Response& res) {
     auto job = jobs_.find(req.matches[1]);
     if (!job) return JobManager::not_found(req.matches[1]).send(res);
@@ -532,9 +546,11 @@ void HttpApi::install(httplib::Server& server) {
   server.Get(R"(/v1/sweeps/([^/]+))", [this](const Request& req, Response& res) {
     send_result(res, sweeps_.get(req.matches[1]));
   });
-  server.Post(R"(/v1/sweeps/([^/]+)/cancel)", [this](const Request& req, Response& res) {
-    send_result(res, sweeps_.cancel(req.matches[1]));
-  });
+  server.Post(R"(/v1/sweeps/([^/]+)/cancel)",
+              [this](const Request& req, Response& res, const httplib::ContentReader& reader) {
+                drain_body(req, reader);
+                send_result(res, sweeps_.cancel(req.matches[1]));
+              });
 }
 
 }  // namespace shearcell::server

@@ -227,8 +227,8 @@ nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
     }
     ++done_of[key];
     if (!summary.is_object()) continue;
-    if (summary.contains("window") && summary["window"].is_object() &&
-        summary["window"].value("reached", false))
+    if (summary.contains("critical_state") && summary["critical_state"].is_object() &&
+        summary["critical_state"].value("reached", false))
       ++reached_of[key];
     if (!summary.contains("averages") || !summary["averages"].is_object()) continue;
     for (const auto& [name, est] : summary["averages"].items())

@@ -1,0 +1,115 @@
+// The store across restarts: a graceful stop (SIGTERM path) interrupts running jobs with
+// a checkpoint and they resume, without logging recomputed observables twice; queued
+// jobs queue again; cancelling becomes cancelled; finished jobs stay.
+#include "service_fixture.h"
+
+namespace shearcell::server::test {
+namespace {
+
+using Durability = ServiceFixture;
+
+json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return json::parse(ss.str(), nullptr, false);
+}
+
+TEST_F(Durability, StopInterruptsAndRestartResumes) {
+  start();
+  const std::string done = submit(load_scene());
+  wait_for(done, {"succeeded"});
+  json scene = long_scene();
+  scene["protocol"][1]["strain"] = 0.3;
+  const std::string running = submit(scene);
+  const std::string queued = submit(load_scene());
+  // Let it shear past a few checkpoints.
+  for (int i = 0; i < 300; ++i) {
+    const json j = get_json("/v1/jobs/" + running);
+    if (j["progress"].is_object() && j["progress"].value("strain", 0.0) > 0.06) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  service->stop();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  // Not the user's cancel: still running on disk, with a checkpoint to resume from.
+  const json status = read_json_file(data_dir + "/jobs/" + running + "/status.json");
+  EXPECT_EQ(status["state"], "running");
+  EXPECT_TRUE(status["interrupted"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(data_dir + "/jobs/" + running + "/checkpoint.h5"));
+  EXPECT_EQ(read_json_file(data_dir + "/jobs/" + queued + "/status.json")["state"], "queued");
+
+  restart();
+  EXPECT_EQ(get_json("/v1/jobs/" + done)["state"], "succeeded");
+  const json resumed = wait_for(running, {"succeeded", "failed"}, 120);
+  EXPECT_EQ(resumed["state"], "succeeded") << resumed["error"].dump();
+  EXPECT_EQ(resumed["resumes"], 1);
+  EXPECT_EQ(wait_for(queued, {"succeeded", "failed"})["state"], "succeeded");
+
+  // The log says so, and observables are neither duplicated nor missing.
+  auto events = client()->Get(("/v1/jobs/" + running + "/events").c_str());
+  ASSERT_TRUE(events);
+  EXPECT_NE(events->body.find("\"resumed\":true"), std::string::npos);
+  EXPECT_NE(events->body.find("resumed from checkpoint"), std::string::npos);
+  std::istringstream lines(events->body);
+  std::string line;
+  std::vector<std::int64_t> steps;
+  std::int64_t seq = 0, ends = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    const json e = json::parse(line);
+    EXPECT_EQ(e["seq"].get<std::int64_t>(), ++seq);
+    if (e["type"] == "observables") steps.push_back(e["data"]["step"]);
+    if (e["type"] == "end") ++ends;
+  }
+  EXPECT_EQ(ends, 1);
+  // The same records as an uninterrupted run of the same scene: none repeated, none lost.
+  const std::string reference = submit(scene);
+  wait_for(reference, {"succeeded"}, 120);
+  const json ref = get_json("/v1/jobs/" + reference + "/observables?after=0&limit=10000");
+  std::vector<std::int64_t> ref_steps;
+  for (const auto& item : ref["items"]) ref_steps.push_back(item["data"]["step"]);
+  EXPECT_EQ(steps, ref_steps);
+}
+
+TEST_F(Durability, CancellingBecomesCancelledAndFilesAreAtomic) {
+  start();
+  const std::string id = submit(long_scene());
+  wait_for(id, {"running"});
+  service->stop();
+  // Simulate a crash between the cancel request and its end: status says cancelling.
+  const std::string path = data_dir + "/jobs/" + id + "/status.json";
+  json status = read_json_file(path);
+  status["state"] = "cancelling";
+  std::ofstream(path) << status.dump();
+  // A torn last line in the event log (crash mid-append) is dropped on load.
+  std::ofstream(data_dir + "/jobs/" + id + "/events.ndjson", std::ios::app) << "{\"seq\": 99, \"ty";
+  restart();
+  const json job = wait_for(id, {"cancelled"}, 10);
+  EXPECT_EQ(job["state"], "cancelled");
+  auto events = client()->Get(("/v1/jobs/" + id + "/events").c_str());
+  ASSERT_TRUE(events);
+  EXPECT_EQ(events->body.find("\"ty\n"), std::string::npos);
+  EXPECT_NE(events->body.find("\"type\":\"end\""), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST_F(Durability, SecondDaemonOnTheSameDataDirOrPortIsRefused) {
+  start();
+  ServerConfig same_dir = config;
+  same_dir.port = 0;
+  Service second(same_dir);
+  std::string error;
+  EXPECT_FALSE(second.start(error));
+  EXPECT_NE(error.find("in use"), std::string::npos) << error;
+  ServerConfig same_port = config;
+  same_port.port = service->port();
+  same_port.data_dir = temp_dir("other");
+  Service third(same_port);
+  EXPECT_FALSE(third.start(error));
+  EXPECT_NE(error.find("cannot bind"), std::string::npos) << error;
+  std::filesystem::remove_all(same_port.data_dir);
+}
+
+}  // namespace
+}  // namespace shearcell::server::test

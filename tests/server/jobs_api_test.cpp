@@ -1,0 +1,310 @@
+// Routes of service.md answering with their contract: the job lifecycle, listing and
+// paging, idempotency, cancel and delete, sweeps, from_job, the service endpoints.
+#include "service_fixture.h"
+
+namespace shearcell::server::test {
+namespace {
+
+using JobsApi = ServiceFixture;
+
+TEST_F(JobsApi, ServiceEndpointsAnswer) {
+  start();
+  EXPECT_EQ(get_json("/healthz").value("status", ""), "ok");
+  EXPECT_EQ(get_json("/readyz").value("status", ""), "ready");
+  const json info = get_json("/v1/service-info");
+  EXPECT_EQ(info["workers"], 1);
+  EXPECT_EQ(info["limits"]["max_queue"], 16);
+  EXPECT_EQ(info["limits"]["max_streams"], 4);
+  EXPECT_TRUE(info["versions"].contains("cpp_httplib"));
+  auto m = client()->Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->status, 200);
+  EXPECT_NE(m->get_header_value("Content-Type").find("text/plain"), std::string::npos);
+  EXPECT_NE(m->body.find("shearcell_queue_length 0"), std::string::npos);
+  EXPECT_NE(m->body.find("shearcell_http_requests_total"), std::string::npos);
+  expect_problem(client()->Get("/no/such/route"), 404, "not-found");
+}
+
+TEST_F(JobsApi, JobRunsToSuccessWithEveryView) {
+  start();
+  auto r = post_json("/v1/jobs", load_scene());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const json created = json::parse(r->body);
+  const std::string id = created["id"];
+  EXPECT_EQ(r->get_header_value("Location"), "/v1/jobs/" + id);
+  EXPECT_EQ(created["state"], "queued");
+  EXPECT_EQ(created["scene"]["name"], "server-test");
+
+  const json job = wait_for(id, {"succeeded", "failed"});
+  ASSERT_EQ(job["state"], "succeeded") << job.dump();
+  EXPECT_EQ(job["progress"]["fraction"], 1.0);
+  for (const char* k : {"stage", "step", "total_steps", "strain", "target_strain", "sim_time",
+                        "wall_elapsed_s", "steps_per_second", "eta_s"})
+    EXPECT_TRUE(job["progress"].contains(k)) << k;
+  EXPECT_TRUE(job["timings"]["run_s"].is_number());
+  EXPECT_TRUE(job["summary"].is_object());
+  EXPECT_TRUE(job["error"].is_null());
+
+  const std::string base = "/v1/jobs/" + id;
+  const json page = get_json(base + "/observables?after=0&limit=3");
+  EXPECT_EQ(page["items"].size(), 3u);
+  EXPECT_EQ(page["state"], "succeeded");
+  EXPECT_FALSE(page["done"].get<bool>());
+  for (const auto& item : page["items"]) {
+    EXPECT_EQ(item["type"], "observables");
+    for (const char* k : {"step", "time", "strain", "stage", "kind", "stress", "mu_star"})
+      EXPECT_TRUE(item["data"].contains(k)) << k;
+  }
+  const json rest =
+      get_json(base + "/observables?after=" + std::to_string(page["next"].get<int>()));
+  EXPECT_TRUE(rest["done"].get<bool>());
+  EXPECT_GT(rest["items"].size(), 0u);
+  EXPECT_GT(rest["items"][0]["seq"].get<int>(), page["items"][2]["seq"].get<int>());
+
+  auto log = client()->Get((base + "/log").c_str());
+  ASSERT_TRUE(log);
+  EXPECT_EQ(log->status, 200);
+  EXPECT_NE(log->body.find("state succeeded"), std::string::npos);
+
+  auto traj = client()->Get((base + "/trajectory").c_str());
+  ASSERT_TRUE(traj);
+  EXPECT_EQ(traj->status, 200);
+  EXPECT_EQ(traj->get_header_value("Content-Type"), "application/x-hdf5");
+  EXPECT_EQ(traj->get_header_value("Content-Length"), std::to_string(traj->body.size()));
+  ASSERT_GT(traj->body.size(), 8u);
+  EXPECT_EQ(traj->body.substr(1, 3), "HDF");
+
+  const json analysis = get_json(base + "/analysis");
+  EXPECT_TRUE(analysis.contains("critical_state"));
+  EXPECT_FALSE(analysis["partial"].get<bool>());
+
+  // NDJSON: a finished job's stream is its whole history, ending with the end event.
+  auto events = client()->Get((base + "/events").c_str());
+  ASSERT_TRUE(events);
+  EXPECT_EQ(events->status, 200);
+  EXPECT_EQ(events->get_header_value("Content-Type"), "application/x-ndjson");
+  std::istringstream lines(events->body);
+  std::string line;
+  std::int64_t expected = 1;
+  std::string last_type;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    const json e = json::parse(line);
+    EXPECT_EQ(e["seq"].get<std::int64_t>(), expected++);
+    last_type = e["type"];
+  }
+  EXPECT_EQ(last_type, "end");
+  EXPECT_EQ(expected - 1, job["last_seq"].get<std::int64_t>());
+}
+
+TEST_F(JobsApi, SseResumesAfterLastEventId) {
+  start();
+  const std::string id = submit(load_scene());
+  wait_for(id, {"succeeded"});
+  httplib::Headers h{{"Accept", "text/event-stream"}, {"Last-Event-ID", "5"}};
+  auto r = client()->Get(("/v1/jobs/" + id + "/events").c_str(), h);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Type"), "text/event-stream");
+  EXPECT_EQ(r->body.find("id: 5\n"), std::string::npos);
+  EXPECT_NE(r->body.find("id: 6\n"), std::string::npos);
+  EXPECT_NE(r->body.find("event: end\n"), std::string::npos);
+  // ?after= gives the same window.
+  auto q = client()->Get(("/v1/jobs/" + id + "/events?after=5").c_str(),
+                         httplib::Headers{{"Accept", "text/event-stream"}});
+  ASSERT_TRUE(q);
+  EXPECT_EQ(q->body, r->body);
+}
+
+TEST_F(JobsApi, ListFiltersPagesNewestFirst) {
+  config.workers = 1;
+  start();
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) {
+    json body = {{"scene", load_scene()},
+                 {"tags", {{"batch", i < 2 ? "a" : "b"}, {"n", std::to_string(i)}}}};
+    auto r = post_json("/v1/jobs", body);
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 201) << r->body;
+    ids.push_back(json::parse(r->body)["id"]);
+  }
+  json all = get_json("/v1/jobs");
+  ASSERT_EQ(all["jobs"].size(), 3u);
+  EXPECT_EQ(all["jobs"][0]["id"], ids[2]);
+  EXPECT_EQ(all["jobs"][2]["id"], ids[0]);
+  EXPECT_TRUE(all["next_page_token"].is_null());
+
+  json p1 = get_json("/v1/jobs?limit=2");
+  ASSERT_EQ(p1["jobs"].size(), 2u);
+  ASSERT_TRUE(p1["next_page_token"].is_string());
+  json p2 = get_json("/v1/jobs?limit=2&page_token=" + p1["next_page_token"].get<std::string>());
+  ASSERT_EQ(p2["jobs"].size(), 1u);
+  EXPECT_EQ(p2["jobs"][0]["id"], ids[0]);
+  EXPECT_TRUE(p2["next_page_token"].is_null());
+
+  json a = get_json("/v1/jobs?tag=batch:a");
+  EXPECT_EQ(a["jobs"].size(), 2u);
+  json b = get_json("/v1/jobs?tag=batch:a&tag=n:1");
+  ASSERT_EQ(b["jobs"].size(), 1u);
+  EXPECT_EQ(b["jobs"][0]["id"], ids[1]);
+  EXPECT_EQ(b["jobs"][0]["tags"]["n"], "1");
+
+  for (const auto& id : ids) wait_for(id, {"succeeded"});
+  EXPECT_EQ(get_json("/v1/jobs?state=succeeded")["jobs"].size(), 3u);
+  EXPECT_EQ(get_json("/v1/jobs?state=queued")["jobs"].size(), 0u);
+}
+
+TEST_F(JobsApi, IdempotencyKeyReplaysOrConflicts) {
+  start();
+  const json scene = load_scene();
+  httplib::Headers key{{"Idempotency-Key", "k-123"}};
+  auto first = post_json("/v1/jobs", scene, key);
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 201);
+  auto again = post_json("/v1/jobs", scene, key);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 200);
+  EXPECT_EQ(json::parse(again->body)["id"], json::parse(first->body)["id"]);
+  json other = scene;
+  other["seed"] = 99;
+  expect_problem(post_json("/v1/jobs", other, key), 422, "idempotency-key-reused");
+  EXPECT_EQ(get_json("/v1/jobs")["jobs"].size(), 1u);
+}
+
+TEST_F(JobsApi, CancelAndDeleteFollowTheStateMachine) {
+  start();
+  const std::string running = submit(long_scene());
+  const std::string queued = submit(long_scene());
+  wait_for(running, {"running"});
+  // Delete while not finished: 409.
+  expect_problem(client()->Delete(("/v1/jobs/" + running).c_str()), 409, "job-running");
+  // A queued job is cancelled at once.
+  auto c1 = client()->Post(("/v1/jobs/" + queued + "/cancel").c_str());
+  ASSERT_TRUE(c1);
+  EXPECT_EQ(c1->status, 202);
+  EXPECT_EQ(json::parse(c1->body)["state"], "cancelled");
+  auto c2 = client()->Post(("/v1/jobs/" + queued + "/cancel").c_str());
+  ASSERT_TRUE(c2);
+  EXPECT_EQ(c2->status, 200) << "cancel is idempotent";
+  // A running job winds down through cancelling.
+  auto c3 = client()->Post(("/v1/jobs/" + running + "/cancel").c_str());
+  ASSERT_TRUE(c3);
+  EXPECT_EQ(c3->status, 202);
+  const json done = wait_for(running, {"cancelled"});
+  EXPECT_EQ(done["state"], "cancelled");
+  // The state events show the path.
+  auto ev = client()->Get(("/v1/jobs/" + running + "/events").c_str());
+  ASSERT_TRUE(ev);
+  EXPECT_NE(ev->body.find("\"state\":\"cancelling\""), std::string::npos);
+  EXPECT_NE(ev->body.find("\"state\":\"cancelled\""), std::string::npos);
+  // Delete a finished job: 204, then it is gone with its files.
+  auto d = client()->Delete(("/v1/jobs/" + running).c_str());
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->status, 204);
+  EXPECT_FALSE(std::filesystem::exists(data_dir + "/jobs/" + running));
+  expect_problem(client()->Get(("/v1/jobs/" + running).c_str()), 404, "job-not-found");
+}
+
+TEST_F(JobsApi, FinishedJobCannotBeCancelledAndRunningHasNoTrajectory) {
+  start();
+  const std::string id = submit(load_scene());
+  const std::string longer = submit(long_scene());
+  wait_for(id, {"succeeded"});
+  expect_problem(client()->Post(("/v1/jobs/" + id + "/cancel").c_str()), 409, "job-finished");
+  wait_for(longer, {"running"});
+  expect_problem(client()->Get(("/v1/jobs/" + longer + "/trajectory").c_str()), 409,
+                 "job-not-finished");
+  client()->Post(("/v1/jobs/" + longer + "/cancel").c_str());
+  wait_for(longer, {"cancelled"});
+}
+
+TEST_F(JobsApi, AnalysisIsConflictBeforeShear) {
+  start();
+  const std::string blocker = submit(long_scene());
+  const std::string waiting = submit(load_scene());
+  expect_problem(client()->Get(("/v1/jobs/" + waiting + "/analysis").c_str()), 409,
+                 "analysis-unavailable");
+  client()->Post(("/v1/jobs/" + blocker + "/cancel").c_str());
+  client()->Post(("/v1/jobs/" + waiting + "/cancel").c_str());
+  wait_for(blocker, {"cancelled"});
+}
+
+TEST_F(JobsApi, FromJobStartsFromTheFinalCheckpoint) {
+  start();
+  const std::string prep = submit(load_scene());
+  json next = load_scene();
+  next["particles"] = {{"from_job", prep}};
+  next["protocol"] =
+      json::array({{{"stage", "shear"}, {"inertial_number", 0.01}, {"strain", 0.02}}});
+  // Unfinished source: 422 at the pointer.
+  auto early = post_json("/v1/jobs", next);
+  ASSERT_TRUE(early);
+  if (early->status == 422) {
+    EXPECT_TRUE(has_pointer(json::parse(early->body), "/particles/from_job"));
+  }
+  wait_for(prep, {"succeeded"});
+  const std::string id = submit(next);
+  const json job = wait_for(id, {"succeeded", "failed"});
+  EXPECT_EQ(job["state"], "succeeded") << job["error"].dump();
+  json unknown = next;
+  unknown["particles"]["from_job"] = "j00000000000000000000";
+  const json p = expect_problem(post_json("/v1/jobs", unknown), 422, "invalid-scene");
+  EXPECT_TRUE(has_pointer(p, "/particles/from_job"));
+}
+
+TEST_F(JobsApi, SweepRunsOneJobPerValueAndSeedAndFits) {
+  start();
+  json scene = load_scene();
+  scene["protocol"][1]["strain"] = 0.12;
+  json body = {{"scene", scene},
+               {"parameter", "/contact/rotation_threshold/mu_c"},
+               {"values", {0.1, 0.5, 1.0}},
+               {"fit", "saturating_exponential"}};
+  auto r = post_json("/v1/sweeps", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const json sweep = json::parse(r->body);
+  const std::string id = sweep["id"];
+  ASSERT_EQ(sweep["jobs"].size(), 3u);
+  EXPECT_EQ(r->get_header_value("Location"), "/v1/sweeps/" + id);
+  for (const auto& j : sweep["jobs"]) wait_for(j["job_id"], {"succeeded", "failed"});
+  const json done = get_json("/v1/sweeps/" + id);
+  EXPECT_EQ(done["state"], "succeeded");
+  ASSERT_EQ(done["table"].size(), 3u);
+  EXPECT_EQ(done["table"][0]["value"], 0.1);
+  EXPECT_EQ(done["fit"]["model"], "saturating_exponential");
+  // Jobs of the sweep are tagged with it.
+  EXPECT_EQ(get_json("/v1/jobs?tag=sweep:" + id)["jobs"].size(), 3u);
+  auto c = client()->Post(("/v1/sweeps/" + id + "/cancel").c_str());
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->status, 200) << "nothing left to cancel";
+  expect_problem(client()->Get("/v1/sweeps/s00000000000000000000"), 404, "sweep-not-found");
+  expect_problem(client()->Get("/v1/sweeps/%2E%2E"), 404, "sweep-not-found");
+}
+
+TEST_F(JobsApi, SweepWithSeedsCancels) {
+  start();
+  json body = {{"scene", long_scene()},
+               {"parameter", "/contact/rotation_threshold/mu_c"},
+               {"values", {0.2, 0.4}},
+               {"seeds", {1, 2}}};
+  auto r = post_json("/v1/sweeps", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const json sweep = json::parse(r->body);
+  ASSERT_EQ(sweep["jobs"].size(), 4u);
+  EXPECT_EQ(sweep["jobs"][1]["seed"], 2);
+  auto c = client()->Post(("/v1/sweeps/" + sweep["id"].get<std::string>() + "/cancel").c_str());
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->status, 202);
+  for (const auto& j : sweep["jobs"]) wait_for(j["job_id"], {"cancelled"});
+  EXPECT_EQ(get_json("/v1/sweeps/" + sweep["id"].get<std::string>())["state"], "cancelled");
+  const json bad = expect_problem(post_json("/v1/sweeps", {{"scene", load_scene()}, {"values", 3}}),
+                                  422, "invalid-request");
+  EXPECT_TRUE(has_pointer(bad, "/parameter"));
+  EXPECT_TRUE(has_pointer(bad, "/values"));
+}
+
+}  // namespace
+}  // namespace shearcell::server::test
