@@ -69,5 +69,27 @@ TEST(RunRecorder, WritesForwardsAndCheckpoints) {
   EXPECT_EQ(read_trajectory_frame(o.trajectory_path, -1).discs.size(), 6u);
 }
 
+TEST(RunRecorder, RadiusMassIdKindWithoutFrames) {
+  TempDir dir;
+  Scene scene;
+  scene.protocol = {Stage{}};
+  RecorderOptions o;
+  o.trajectory_path = dir.file("noframes.h5");
+  {
+    RunRecorder rec(scene, o, nullptr, nullptr);
+    rec.on_start(make_header(4, BoundaryType::periodic, {}).info);
+    Snapshot s;
+    s.discs = make_discs(4, 2);
+    rec.on_checkpoint(s);
+    rec.finish();
+    const hid_t f = H5Fopen(o.trajectory_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    EXPECT_TRUE(same_bits(read_dataset<double>(f, "/particles/discs/radius", H5T_NATIVE_DOUBLE),
+                          s.discs.radius));
+    EXPECT_EQ(read_dataset<std::int64_t>(f, "/particles/discs/id", H5T_NATIVE_INT64), s.discs.id);
+    H5Fclose(f);
+  }
+}
+
 }  // namespace
 }  // namespace shearcell::io

@@ -136,7 +136,10 @@ void RunRecorder::on_checkpoint(const Snapshot& snapshot) {
   Impl& m = *impl_;
   // Trajectory first: a checkpoint must never count frames or records the file lacks,
   // or a resume after a crash would leave a hole.
-  if (m.writer) m.writer->flush();
+  if (m.writer) {
+    m.writer->write_particle_constants(snapshot.discs);  // runs without frames need them too
+    m.writer->flush();
+  }
   if (!m.options.checkpoint_path.empty()) {
     write_checkpoint(m.options.checkpoint_path, snapshot, m.options.scene_json);
   }

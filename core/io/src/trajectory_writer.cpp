@@ -561,6 +561,19 @@ void TrajectoryWriter::write_frame(const Frame& frame) {
   flush();
 }
 
+void TrajectoryWriter::write_particle_constants(const DiscState& discs) {
+  Impl& m = *impl_;
+  if (m.constants_written || !m.file.is_open()) return;
+  if (discs.size() != m.n) {
+    m.ctx.fail_with(
+        "write radius, mass, id and kind",
+        "the state has " + std::to_string(discs.size()) + " discs, the file " + std::to_string(m.n),
+        "the disc count of a run is fixed");
+  }
+  m.write_constants(discs);
+  flush();
+}
+
 void TrajectoryWriter::write_observables(const ObservableRecord& record) {
   Impl& m = *impl_;
   if (!m.file.is_open()) m.ctx.fail_with("write observables", "the file is closed", "");

@@ -58,6 +58,9 @@ class TrajectoryWriter {
   /// The first frame also writes the time-independent radius, mass, id and kind.
   void write_frame(const Frame& frame);
   void write_observables(const ObservableRecord& record);
+  /// Writes radius, mass, id and kind now, if no frame did yet: for runs that store no
+  /// frames (the recorder calls it with the discs of a checkpoint).
+  void write_particle_constants(const DiscState& discs);
   /// Flushes to disk: after it returns, a reader sees everything written so far, even if
   /// this process is then killed.
   void flush();
