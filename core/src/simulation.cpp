@@ -293,6 +293,29 @@ struct Simulation::Impl {
     return true;
   }
 
+  /// compress and relax end on criteria; max_steps caps them, and reaching it is a failure
+  /// that says which criterion did not hold.
+  std::optional<Failure> stage_cap_reached(const Stage& st) const {
+    if (st.kind != StageKind::compress && st.kind != StageKind::relax) return std::nullopt;
+    if (!st.max_steps || cursor.stage_step < *st.max_steps) return std::nullopt;
+    Failure f;
+    f.kind = "resource_limit";
+    f.step = cursor.step;
+    f.message = std::string(to_string(st.kind)) + " stage " + std::to_string(cursor.stage_index) +
+                " reached max_steps = " + std::to_string(*st.max_steps) +
+                " before its criteria held: kinetic energy per disc " +
+                format_double(kinetic_energy_per_disc());
+    if (confining() > 0)
+      f.message +=
+          ", pressure " + format_double(held_pressure()) + " for " + format_double(confining());
+    if (st.kind == StageKind::compress)
+      f.message += ", solid fraction " + format_double(current_solid_fraction());
+    f.hint =
+        "raise max_steps, loosen until.kinetic_energy_per_disc or until.pressure_tolerance, "
+        "or compress without friction (a stage contact override) for a faster start";
+    return f;
+  }
+
   bool pressure_target(const Stage& st) const {
     return !st.solid_fraction && !scene.boundary.solid_fraction;
   }
@@ -822,10 +845,15 @@ struct Simulation::Impl {
     std::int64_t total = cursor.step;
     for (std::size_t k = static_cast<std::size_t>(std::max(0, cursor.stage_index));
          k < scene.protocol.size(); ++k) {
-      const auto est = estimated_stage_steps(scene.protocol[k]);
-      total += static_cast<int>(k) == cursor.stage_index
-                   ? std::max<std::int64_t>(0, est - cursor.stage_step)
-                   : est;
+      const Stage& later = scene.protocol[k];
+      const auto est = estimated_stage_steps(later);
+      const bool open_ended =
+          later.kind == StageKind::compress || (later.kind == StageKind::relax && !later.steps);
+      // An open-ended stage that outlives its estimate is assumed a quarter from its end.
+      const auto left = open_ended
+                            ? std::max<std::int64_t>(est - cursor.stage_step, cursor.stage_step / 4)
+                            : std::max<std::int64_t>(est - cursor.stage_step, 0);
+      total += static_cast<int>(k) == cursor.stage_index ? left : est;
     }
     p.total_steps = total;
     p.strain = cursor.strain;
@@ -867,6 +895,12 @@ struct Simulation::Impl {
 
     while (const Stage* st = stage()) {
       while (!stage_done(*st)) {
+        if (auto capped = stage_cap_reached(*st)) {
+          result.status = RunStatus::failed;
+          result.failure = capped;
+          result.cursor = cursor;
+          return result;
+        }
         if (cancel.requested()) {
           if (options.checkpoint_on_cancel) obs.on_checkpoint(snapshot());
           result.status = RunStatus::cancelled;

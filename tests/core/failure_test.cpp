@@ -70,3 +70,31 @@ TEST(Failures, TimeStepIsReportedAgainstTheContactTime) {
 
 }  // namespace
 }  // namespace shearcell
+
+namespace shearcell {
+namespace {
+
+TEST(Failures, CompressThatCannotFinishFailsAtItsStepCap) {
+  Scene s;
+  s.particles.count = 32;
+  s.particles.radius = {RadiusDistribution::uniform_mass, 0.25, 1.0};
+  s.boundary.type = BoundaryType::lees_edwards;
+  s.boundary.confining_pressure = 1.0;
+  s.contact = testing::hertz(1e4, 50);
+  Stage compress;
+  compress.kind = StageKind::compress;
+  compress.until.kinetic_energy_per_disc = 1e-12;
+  compress.max_steps = 2000;
+  s.protocol = {compress};
+  Simulation sim(s);
+  RunObserver none;
+  CancelToken cancel;
+  const RunResult r = sim.run(none, cancel);
+  ASSERT_EQ(r.status, RunStatus::failed);
+  EXPECT_EQ(r.failure->kind, "resource_limit");
+  EXPECT_NE(r.failure->message.find("max_steps = 2000"), std::string::npos);
+  EXPECT_EQ(r.cursor.stage_step, 2000);
+}
+
+}  // namespace
+}  // namespace shearcell
