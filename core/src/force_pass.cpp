@@ -5,31 +5,28 @@
 
 namespace shearcell {
 
+namespace {
+
+void assign(laws::LudingSpring& spring, const SpringLaw& law) {
+  spring.k = law.stiffness;
+  spring.gamma = law.damping;
+  spring.mu_s = law.mu_static;
+  spring.mu_d = law.mu_dynamic;
+}
+
+}  // namespace
+
 LawParameters LawParameters::from(const ContactModel& model) {
   LawParameters p;
   p.normal_model = model.normal.model;
   p.hertz = {model.normal.stiffness, model.normal.damping};
   p.linear = {model.normal.stiffness, model.normal.damping};
-  if (model.tangential) {
-    const auto& t = *model.tangential;
-    p.has_tangential = true;
-    p.tangential.k = t.stiffness;
-    p.tangential.gamma = t.damping;
-    p.tangential.mu_s = t.mu_static;
-    p.tangential.mu_d = t.mu_dynamic;
-  }
-  if (model.rolling) {
-    const auto& r = *model.rolling;
-    p.has_rolling = true;
-    p.rolling.k = r.stiffness;
-    p.rolling.gamma = r.damping;
-    p.rolling.mu_s = r.mu_static;
-    p.rolling.mu_d = r.mu_dynamic;
-  }
-  if (model.rotation_threshold) {
-    p.has_threshold = true;
-    p.mu_c = model.rotation_threshold->mu_c;
-  }
+  p.has_tangential = model.tangential.has_value();
+  if (model.tangential) assign(p.tangential, *model.tangential);
+  p.has_rolling = model.rolling.has_value();
+  if (model.rolling) assign(p.rolling, *model.rolling);
+  p.has_threshold = model.rotation_threshold.has_value();
+  if (model.rotation_threshold) p.mu_c = model.rotation_threshold->mu_c;
   return p;
 }
 

@@ -137,6 +137,28 @@ struct Simulation::Impl {
     return true;
   }
 
+  /// "hertz+tangential" for one law set; "compress: hertz; shear: hertz+tangential" when
+  /// the stages differ.
+  std::string describe_laws() const {
+    auto one = [](const ContactModel& m) {
+      const LawParameters p = LawParameters::from(m);
+      return std::string(to_string(p.normal_model)) + (p.has_tangential ? "+tangential" : "") +
+             (p.has_rolling ? "+rolling" : "") + (p.has_threshold ? "+threshold" : "");
+    };
+    std::vector<std::string> per_stage;
+    for (const auto& st : scene.protocol)
+      per_stage.push_back(one(st.contact ? *st.contact : scene.contact));
+    const bool uniform = std::all_of(per_stage.begin(), per_stage.end(),
+                                     [&](const std::string& x) { return x == per_stage[0]; });
+    if (per_stage.empty()) return one(scene.contact);
+    if (uniform) return per_stage[0];
+    std::string text;
+    for (std::size_t k = 0; k < per_stage.size(); ++k)
+      text +=
+          (k ? "; " : "") + std::string(to_string(scene.protocol[k].kind)) + ": " + per_stage[k];
+    return text;
+  }
+
   void finish_setup(bool fresh_start) {
     derive_constants();
     if (d.size() == 0 && !setup_failure)
@@ -160,6 +182,7 @@ struct Simulation::Impl {
     info.dt_over_t_c = t_c > 0 ? dt / t_c : 0;
     info.disc_count = static_cast<std::int64_t>(d.size());
     info.free_disc_count = n_free;
+    info.contact_laws = describe_laws();
     list.build(d, geometry(), skin, false);
   }
 
@@ -231,9 +254,6 @@ struct Simulation::Impl {
     torque_active = laws.makes_torque();
     spin_any = torque_active ||
                std::any_of(d.omega.begin(), d.omega.end(), [](double w) { return w != 0; });
-    info.contact_laws =
-        std::string(to_string(laws.normal_model)) + (laws.has_tangential ? "+tangential" : "") +
-        (laws.has_rolling ? "+rolling" : "") + (laws.has_threshold ? "+threshold" : "");
     const bool pressure = confining() > 0 && !walls();
     const StageKind kind = st ? st->kind : StageKind::run;
     barostat_x = pressure && kind == StageKind::compress && cursor.compress_phase >= 1;

@@ -53,6 +53,10 @@ TEST(LawSelection, StageOverrideReplacesTheScenesModel) {
   scene.protocol[0].contact = frictional;
   Simulation sim(scene);
   EXPECT_EQ(sim.info().contact_laws, "hertz+tangential");
+  scene.protocol.push_back(scene.protocol[0]);
+  scene.protocol[1].contact.reset();
+  Simulation two_stages(scene);
+  EXPECT_EQ(two_stages.info().contact_laws, "run: hertz+tangential; run: hertz");
 }
 
 }  // namespace
