@@ -11,8 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "shearcell/json/scene_codec.h"
-#include "shearcell/simulation.h"
+#include "bench_support.h"
 
 using namespace shearcell;
 
@@ -60,19 +59,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-Scene load(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  auto parsed = json::parse_scene(text.str());
-  if (!parsed.scene) {
-    for (const auto& e : parsed.errors)
-      std::fprintf(stderr, "%s: %s %s\n", path.c_str(), e.pointer.c_str(), e.detail.c_str());
-    std::exit(2);
-  }
-  return *parsed.scene;
-}
-
 /// Copies the packing k x k times side by side (fresh springs: the replica starts unsheared).
 Snapshot replicate(const Snapshot& s, int k) {
   Snapshot out = s;
@@ -97,46 +83,21 @@ Snapshot replicate(const Snapshot& s, int k) {
   return out;
 }
 
-class KeepLast : public RunObserver {
- public:
-  void on_checkpoint(const Snapshot& s) override { last = s; }
-  Snapshot last;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options opt = parse(argc, argv);
-  const Scene scene = load(opt.scene);
-  // 1. Prepare the packing with the scene's stages before its shear stage.
-  Scene prep = scene;
-  prep.protocol.clear();
-  Stage shear_stage;
-  for (const auto& st : scene.protocol) {
-    if (st.kind == StageKind::shear) {
-      shear_stage = st;
-      break;
-    }
-    prep.protocol.push_back(st);
-  }
-  prep.output = {};
-  KeepLast keep;
+  const Scene scene = bench::load_scene(opt.scene, bench::read_text(opt.scene));
   CancelToken cancel;
   EngineOptions engine;
   engine.threads = opt.threads;
-  const auto t0 = std::chrono::steady_clock::now();
-  Simulation preparation(prep, engine);
-  const RunResult pr = preparation.run(keep, cancel);
-  if (pr.status != RunStatus::succeeded) {
-    std::fprintf(stderr, "preparation failed: %s\n", pr.failure ? pr.failure->message.c_str() : "");
-    return 1;
-  }
-  const double prep_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const Snapshot packing = replicate(keep.last, opt.replicate);
+  // 1. Prepare the packing with the scene's stages before its shear stage.
+  const bench::PreparedPacking prepared = bench::prepare_packing(scene, engine);
+  Stage shear_stage = prepared.shear;
+  const Snapshot packing = replicate(prepared.packing, opt.replicate);
   std::printf("scene %s: %zu discs after %dx%d replication, prepared in %.2f s (%lld steps)\n",
-              scene.name.c_str(), packing.discs.size(), opt.replicate, opt.replicate, prep_s,
-              static_cast<long long>(pr.cursor.step));
+              scene.name.c_str(), packing.discs.size(), opt.replicate, opt.replicate,
+              prepared.seconds, static_cast<long long>(prepared.steps));
 
   // 2. Time the shear stage, per contact model.
   for (const auto& model : opt.models) {
@@ -165,8 +126,7 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    std::sort(seconds.begin(), seconds.end());
-    const double median = seconds[seconds.size() / 2];
+    const double median = bench::median(seconds);
     const double rate = double(packing.discs.size()) * double(opt.steps) / median;
     std::printf(
         "shearcell %-12s N=%zu steps=%lld threads=%d: median %.3f s of %d, %.3e particle-steps/s\n",

@@ -16,11 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "shearcell/analysis/run_analysis.h"
 #include "shearcell/io/run_recorder.h"
 #include "shearcell/io/trajectory_writer.h"
-#include "shearcell/json/scene_codec.h"
-#include "shearcell/simulation.h"
 
 using namespace shearcell;
 
@@ -64,19 +63,6 @@ Options parse(int argc, char** argv) {
   }
   return o;
 }
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-class KeepLast : public RunObserver {
- public:
-  void on_checkpoint(const Snapshot& s) override { last = s; }
-  Snapshot last;
-};
 
 class CountFrames : public RunObserver {
  public:
@@ -130,53 +116,23 @@ class Timed : public RunObserver {
   RunObserver& inner_;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   const Options opt = parse(argc, argv);
   io::keep_freed_memory_in_process();  // as the shearcell program does
-  const std::string text = read_text(opt.scene);
-  auto parsed = json::parse_scene(text);
-  if (!parsed.scene) {
-    for (const auto& e : parsed.errors) {
-      std::fprintf(stderr, "%s: %s %s\n", opt.scene.c_str(), e.pointer.c_str(), e.detail.c_str());
-    }
-    return 2;
-  }
-  const Scene scene = *parsed.scene;
+  const std::string text = bench::read_text(opt.scene);
+  const Scene scene = bench::load_scene(opt.scene, text);
   EngineOptions engine;
   engine.threads = opt.threads;
   CancelToken cancel;
 
   // 1. The packing: the scene's stages before its shear stage, once.
-  Scene prep = scene;
-  prep.protocol.clear();
-  Stage shear;
-  for (const auto& st : scene.protocol) {
-    if (st.kind == StageKind::shear) {
-      shear = st;
-      break;
-    }
-    prep.protocol.push_back(st);
-  }
-  prep.output = {};
-  KeepLast keep;
-  const auto t0 = std::chrono::steady_clock::now();
-  Simulation preparation(prep, engine);
-  const RunResult pr = preparation.run(keep, cancel);
-  if (pr.status != RunStatus::succeeded) {
-    std::fprintf(stderr, "preparation failed: %s\n", pr.failure ? pr.failure->message.c_str() : "");
-    return 1;
-  }
+  const bench::PreparedPacking prepared = bench::prepare_packing(scene, engine);
+  Stage shear = prepared.shear;
   std::printf("scene %s: %zu discs, prepared in %.1f s (%lld steps)\n", scene.name.c_str(),
-              keep.last.discs.size(),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-              static_cast<long long>(pr.cursor.step));
+              prepared.packing.discs.size(), prepared.seconds,
+              static_cast<long long>(prepared.steps));
 
   // 2. The shear stage for a fixed number of steps, with the scene's output schedule.
   Scene run = scene;
@@ -188,7 +144,7 @@ int main(int argc, char** argv) {
   CountFrames counts;
   for (int r = 0; r < opt.repeat; ++r) {
     for (int with_recorder = 0; with_recorder < 2; ++with_recorder) {
-      Simulation sim(run, keep.last, false, engine);
+      Simulation sim(run, prepared.packing, false, engine);
       analysis::RunAnalysis analysis;
       io::RecorderOptions ro;
       ro.trajectory_path = path;
@@ -225,19 +181,19 @@ int main(int argc, char** argv) {
     }
   }
   std::remove(path.c_str());
-  const double b = median(bare), w = median(recorded);
+  const double b = bench::median(bare), w = bench::median(recorded);
   std::printf("%lld shear steps, %d frames, %d observable records per run, threads=%d\n",
               static_cast<long long>(opt.steps), counts.frames, counts.records, opt.threads);
-  const double bc = median(bare_cpu), wc = median(recorded_cpu);
+  const double bc = bench::median(bare_cpu), wc = bench::median(recorded_cpu);
   std::printf("without recorder: median %.3f s wall, %.3f s cpu, of %d\n", b, bc, opt.repeat);
   std::printf("with recorder:    median %.3f s wall, %.3f s cpu, of %d\n", w, wc, opt.repeat);
   std::printf("overhead:         %.2f %% wall, %.2f %% cpu (difference of the medians)\n",
               100.0 * (w - b) / b, 100.0 * (wc - bc) / bc);
   std::printf("in the recorder:  median %.3f s wall = %.2f %% of the bare run's wall time\n",
-              median(in_recorder), 100.0 * median(in_recorder) / b);
+              bench::median(in_recorder), 100.0 * bench::median(in_recorder) / b);
   std::printf(
       "                  median %.3f s cpu  = %.2f %% of the bare run's cpu time "
       "(its callbacks, timed: the figure to trust on a busy machine)\n",
-      median(in_recorder_cpu), 100.0 * median(in_recorder_cpu) / bc);
+      bench::median(in_recorder_cpu), 100.0 * bench::median(in_recorder_cpu) / bc);
   return 0;
 }

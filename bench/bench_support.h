@@ -1,0 +1,86 @@
+// What the benchmark programs share: loading a scene, preparing its packing once (the
+// stages before its shear stage), and medians.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "shearcell/json/scene_codec.h"
+#include "shearcell/simulation.h"
+
+namespace shearcell::bench {
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    std::fprintf(stderr, "cannot read %s\n", path.c_str());
+    std::exit(2);
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The scene of a file; exits with every error and its pointer when it is invalid.
+inline Scene load_scene(const std::string& path, const std::string& text) {
+  auto parsed = json::parse_scene(text);
+  if (!parsed.scene) {
+    for (const auto& e : parsed.errors)
+      std::fprintf(stderr, "%s: %s %s\n", path.c_str(), e.pointer.c_str(), e.detail.c_str());
+    std::exit(2);
+  }
+  return *parsed.scene;
+}
+
+struct PreparedPacking {
+  Snapshot packing;        ///< final state of the preparation
+  Stage shear;             ///< the scene's first shear stage
+  std::int64_t steps = 0;  ///< steps the preparation took
+  double seconds = 0;
+};
+
+/// Runs the stages before the scene's first shear stage, without outputs; exits on failure.
+inline PreparedPacking prepare_packing(const Scene& scene, const EngineOptions& engine) {
+  class KeepLast : public RunObserver {
+   public:
+    void on_checkpoint(const Snapshot& s) override { last = s; }
+    Snapshot last;
+  } keep;
+  PreparedPacking out;
+  Scene prep = scene;
+  prep.protocol.clear();
+  for (const auto& st : scene.protocol) {
+    if (st.kind == StageKind::shear) {
+      out.shear = st;
+      break;
+    }
+    prep.protocol.push_back(st);
+  }
+  prep.output = {};
+  CancelToken cancel;
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation preparation(prep, engine);
+  const RunResult result = preparation.run(keep, cancel);
+  if (result.status != RunStatus::succeeded) {
+    std::fprintf(stderr, "preparation failed: %s\n",
+                 result.failure ? result.failure->message.c_str() : "");
+    std::exit(1);
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.steps = result.cursor.step;
+  out.packing = keep.last;
+  return out;
+}
+
+inline double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace shearcell::bench
