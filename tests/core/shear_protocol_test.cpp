@@ -128,7 +128,7 @@ TEST(ShearProtocol, WallsHoldThePressureAndGiveASteadyFriction) {
 }
 
 TEST(ShearProtocol, LeesEdwardsBarostatHoldsSigmaYY) {
-  Scene scene = paper_like_scene(BoundaryType::lees_edwards, 128, 1e-2, 0.5);
+  Scene scene = paper_like_scene(BoundaryType::lees_edwards, 256, 1e-2, 0.5);
   Simulation sim(scene);
   Recorder rec;
   rec.late_strain = 0.2;
@@ -149,8 +149,11 @@ TEST(ShearProtocol, LeesEdwardsBarostatHoldsSigmaYY) {
   const auto profile = velocity_profile(rec, 0, rec.ly, bins);
   for (int b = 0; b < bins; ++b) {
     const double expected = ((b + 0.5) / bins - 0.5);
-    EXPECT_NEAR(profile[static_cast<std::size_t>(b)] / (rec.rate * rec.ly), expected, 0.1)
+    // 256 discs over a strain of 0.5 fluctuate by ~0.1; a band would be off by > 0.2.
+    EXPECT_NEAR(profile[static_cast<std::size_t>(b)] / (rec.rate * rec.ly), expected, 0.15)
         << "bin " << b;
+    if (b > 0)
+      EXPECT_GT(profile[static_cast<std::size_t>(b)], profile[static_cast<std::size_t>(b) - 1]);
   }
 }
 
