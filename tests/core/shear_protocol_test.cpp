@@ -152,8 +152,9 @@ TEST(ShearProtocol, LeesEdwardsBarostatHoldsSigmaYY) {
     // 256 discs over a strain of 0.5 fluctuate by ~0.1; a band would be off by > 0.2.
     EXPECT_NEAR(profile[static_cast<std::size_t>(b)] / (rec.rate * rec.ly), expected, 0.15)
         << "bin " << b;
-    if (b > 0)
+    if (b > 0) {
       EXPECT_GT(profile[static_cast<std::size_t>(b)], profile[static_cast<std::size_t>(b) - 1]);
+    }
   }
 }
 
