@@ -32,52 +32,38 @@ LawParameters LawParameters::from(const ContactModel& model) {
 
 namespace {
 
-template <class Normal, class Tangential, class Rolling, PassMode Mode>
-void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
-                const LawParameters& params, double dt, PassTally& tally) {
-  const Normal& normal = [&]() -> const Normal& {
-    if constexpr (std::is_same_v<Normal, laws::HertzNormal>)
-      return params.hertz;
-    else
-      return params.linear;
-  }();
-  const auto& tangential = params.tangential;
-  const auto& rolling = params.rolling;
+/// What one listed pair contributes in this pass.
+struct PairOutcome {
+  bool touching = false;
+  double fx = 0, fy = 0;  ///< force on i (the opposite acts on j)
+  double torque_i = 0, torque_j = 0;
+  double f_n = 0, f_t = 0, tau_roll = 0;
+  double dx = 0, dy = 0;  ///< r_i - r_j, image-corrected
+  double nx = 0, ny = 0;
+  double overlap_ratio = 0;  ///< h / R_ij
+  bool sliding = false;
+};
 
-  const std::size_t n = d.size();
-  std::fill(d.fx.begin(), d.fx.end(), 0.0);
-  std::fill(d.fy.begin(), d.fy.end(), 0.0);
-  std::fill(d.torque.begin(), d.torque.end(), 0.0);
-  std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
-  // Every sum starts afresh; the per-contact buffers keep their capacity.
-  tally.clear();
-  if constexpr (Mode == PassMode::record) tally.contacts_of.assign(n, 0);
-  double max_ratio = 0;
-  std::int32_t worst_i = -1, worst_j = -1;
+template <class Normal, class Tangential, class Rolling>
+struct PairKernel {
+  const Normal& normal;
+  const LawParameters& params;
+  const DiscState& d;
+  NeighborList& list;
+  const CellGeometry& geom;
+  double dt;
 
-  const double* x = d.x.data();
-  const double* y = d.y.data();
-  const double* vx = d.vx.data();
-  const double* vy = d.vy.data();
-  const double* w = d.omega.data();
-  const double* rad = d.radius.data();
-  const double* inv_m = d.inv_mass.data();
-  double* fx = d.fx.data();
-  double* fy = d.fy.data();
-  double* tq = d.torque.data();
-  double* ns = d.normal_sum.data();
-  auto& springs = list.springs;
-  const std::size_t pairs = list.size();
-
-  for (std::size_t k = 0; k < pairs; ++k) {
+  /// Evaluates pair k and advances its springs (ends them when the discs separate).
+  PairOutcome operator()(std::size_t k) const {
+    PairOutcome out;
+    auto& springs = list.springs;
     const auto i = static_cast<std::size_t>(list.first_[k]);
     const auto j = static_cast<std::size_t>(list.second_[k]);
-    double dx = x[i] - x[j], dy = y[i] - y[j], dvx = vx[i] - vx[j];
+    double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j], dvx = d.vx[i] - d.vx[j];
     geom.nearest_image(dx, dy, dvx);
-    const double r_sum = rad[i] + rad[j];
+    const double r_sum = d.radius[i] + d.radius[j];
     const double dist2 = dx * dx + dy * dy;
     if (dist2 >= r_sum * r_sum) {
-      // Not touching: the contact (if there was one) ends and its springs with it.
       if constexpr (Tangential::enabled) {
         springs.xi_t[k] = 0;
         springs.sliding[k] = 0;
@@ -86,79 +72,228 @@ void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
         springs.xi_r[k] = 0;
         springs.rolling_sliding[k] = 0;
       }
-      continue;
+      return out;
     }
     const double dist = std::sqrt(dist2);
     const double nx = dx / dist, ny = dy / dist;
     const double tx = -ny, ty = nx;
     const double h = r_sum - dist;
-    const double r_ij = rad[i] * rad[j] / r_sum;
-    const double m_ij = 1.0 / (inv_m[i] + inv_m[j]);  // wall discs: inv_m = 0, m_ij = m_free
-    const double a_i = rad[i] - 0.5 * h, a_j = rad[j] - 0.5 * h;
-    const double dvy = vy[i] - vy[j];
+    const double r_ij = d.radius[i] * d.radius[j] / r_sum;
+    const double m_ij = 1.0 / (d.inv_mass[i] + d.inv_mass[j]);  // wall discs: m_ij = m_free
+    const double a_i = d.radius[i] - 0.5 * h, a_j = d.radius[j] - 0.5 * h;
+    const double dvy = d.vy[i] - d.vy[j];
     const double v_n = dvx * nx + dvy * ny;
-    const double v_t = dvx * tx + dvy * ty - (a_i * w[i] + a_j * w[j]);
-    const double f_n = normal.magnitude(h, r_ij, m_ij, v_n);
-    if (h > max_ratio * r_ij) {
-      max_ratio = h / r_ij;
-      worst_i = static_cast<std::int32_t>(i);
-      worst_j = static_cast<std::int32_t>(j);
-    }
-
-    double f_t = 0, tau_roll = 0;
-    bool slid = false;
+    const double v_t = dvx * tx + dvy * ty - (a_i * d.omega[i] + a_j * d.omega[j]);
+    out.touching = true;
+    out.f_n = normal.magnitude(h, r_ij, m_ij, v_n);
+    out.overlap_ratio = h / r_ij;
     if constexpr (Tangential::enabled) {
-      f_t = tangential.force(springs.xi_t[k], v_t, r_ij, m_ij, f_n, dt, slid);
+      bool slid = false;
+      out.f_t = params.tangential.force(springs.xi_t[k], v_t, r_ij, m_ij, out.f_n, dt, slid);
       springs.sliding[k] = slid;
+      out.sliding = slid;
     }
     if constexpr (Rolling::enabled) {
       bool rolled = false;
-      const double v_r = r_ij * (w[i] - w[j]);
-      const double f_r = rolling.force(springs.xi_r[k], v_r, r_ij, m_ij, f_n, dt, rolled);
+      const double v_r = r_ij * (d.omega[i] - d.omega[j]);
+      const double f_r =
+          params.rolling.force(springs.xi_r[k], v_r, r_ij, m_ij, out.f_n, dt, rolled);
       springs.rolling_sliding[k] = rolled;
-      tau_roll = r_ij * f_r;  // tau_i = R_ij (n x f_r)_z, tau_j = -tau_i
+      out.tau_roll = r_ij * f_r;  // tau_i = R_ij (n x f_r)_z, tau_j = -tau_i
     }
+    out.fx = out.f_n * nx + out.f_t * tx;
+    out.fy = out.f_n * ny + out.f_t * ty;
+    // (l_i x f_t)_z = -a_i f_t and (l_j x -f_t)_z = -a_j f_t: the same contact point, so
+    // the pair's angular momentum is conserved.
+    out.torque_i = -a_i * out.f_t + out.tau_roll;
+    out.torque_j = -a_j * out.f_t - out.tau_roll;
+    out.dx = dx;
+    out.dy = dy;
+    out.nx = nx;
+    out.ny = ny;
+    return out;
+  }
+};
 
-    const double fxi = f_n * nx + f_t * tx, fyi = f_n * ny + f_t * ty;
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fx[j] -= fxi;
-    fy[j] -= fyi;
-    ns[i] += f_n;
-    ns[j] += f_n;
+template <class Normal>
+const Normal& normal_law(const LawParameters& params) {
+  if constexpr (std::is_same_v<Normal, laws::HertzNormal>)
+    return params.hertz;
+  else
+    return params.linear;
+}
+
+/// The virial is summed per first disc of the pairs, then over discs in order: the serial
+/// and the threaded pass use this one order, so they agree to the bit.
+struct VirialSum {
+  double total[2][2] = {{0, 0}, {0, 0}};
+  double part[2][2] = {{0, 0}, {0, 0}};
+  void add(const PairOutcome& o) {
+    part[0][0] += o.fx * o.dx;
+    part[0][1] += o.fx * o.dy;
+    part[1][0] += o.fy * o.dx;
+    part[1][1] += o.fy * o.dy;
+  }
+  void close_part() {
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        total[a][b] += part[a][b];
+        part[a][b] = 0;
+      }
+  }
+};
+
+void reset_forces(DiscState& d) {
+  std::fill(d.fx.begin(), d.fx.end(), 0.0);
+  std::fill(d.fy.begin(), d.fy.end(), 0.0);
+  std::fill(d.torque.begin(), d.torque.end(), 0.0);
+  std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
+}
+
+template <class Normal, class Tangential, class Rolling, PassMode Mode>
+void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
+                 const LawParameters& params, double dt, PassTally& tally) {
+  const PairKernel<Normal, Tangential, Rolling> kernel{
+      normal_law<Normal>(params), params, d, list, geom, dt};
+  const std::size_t n = d.size();
+  reset_forces(d);
+  tally.clear();  // every sum starts afresh; the per-contact buffers keep their capacity
+  if constexpr (Mode == PassMode::record) tally.contacts_of.assign(n, 0);
+  VirialSum virial;
+  std::int32_t current_first = list.size() ? list.first_[0] : 0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const PairOutcome o = kernel(k);
+    if (!o.touching) continue;
+    const auto i = static_cast<std::size_t>(list.first_[k]);
+    const auto j = static_cast<std::size_t>(list.second_[k]);
+    d.fx[i] += o.fx;
+    d.fy[i] += o.fy;
+    d.fx[j] -= o.fx;
+    d.fy[j] -= o.fy;
+    d.normal_sum[i] += o.f_n;
+    d.normal_sum[j] += o.f_n;
     if constexpr (Tangential::enabled || Rolling::enabled) {
-      // (l_i x f_t)_z = -a_i f_t and (l_j x -f_t)_z = -a_j f_t: same contact point, so the
-      // pair's angular momentum is conserved.
-      tq[i] += -a_i * f_t + tau_roll;
-      tq[j] += -a_j * f_t - tau_roll;
+      d.torque[i] += o.torque_i;
+      d.torque[j] += o.torque_j;
+    }
+    if (o.overlap_ratio > tally.max_overlap_ratio) {
+      tally.max_overlap_ratio = o.overlap_ratio;
+      tally.worst_i = static_cast<std::int32_t>(i);
+      tally.worst_j = static_cast<std::int32_t>(j);
     }
     if constexpr (Mode != PassMode::forces) {
-      tally.virial[0][0] += fxi * dx;
-      tally.virial[0][1] += fxi * dy;
-      tally.virial[1][0] += fyi * dx;
-      tally.virial[1][1] += fyi * dy;
+      if (list.first_[k] != current_first) {
+        virial.close_part();
+        current_first = list.first_[k];
+      }
+      virial.add(o);
     }
     if constexpr (Mode == PassMode::record) {
       ++tally.contacts_of[i];
       ++tally.contacts_of[j];
-      const bool free_pair = d.kind[i] == DiscKind::free && d.kind[j] == DiscKind::free;
-      if (free_pair) {
+      if (d.kind[i] == DiscKind::free && d.kind[j] == DiscKind::free) {
         ++tally.free_free;
-        tally.fabric[0][0] += nx * nx;
-        tally.fabric[0][1] += nx * ny;
-        tally.fabric[1][0] += ny * nx;
-        tally.fabric[1][1] += ny * ny;
+        tally.fabric[0][0] += o.nx * o.nx;
+        tally.fabric[0][1] += o.nx * o.ny;
+        tally.fabric[1][0] += o.ny * o.nx;
+        tally.fabric[1][1] += o.ny * o.ny;
       } else {
         ++tally.free_wall;
       }
-      tally.sliding += slid;
-      tally.forces.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), f_n, f_t,
-                              tau_roll, static_cast<std::uint8_t>(slid)});
+      tally.sliding += o.sliding;
+      tally.forces.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), o.f_n,
+                              o.f_t, o.tau_roll, static_cast<std::uint8_t>(o.sliding)});
     }
   }
-  tally.max_overlap_ratio = max_ratio;
-  tally.worst_i = worst_i;
-  tally.worst_j = worst_j;
+  virial.close_part();
+  std::copy(&virial.total[0][0], &virial.total[0][0] + 4, &tally.virial[0][0]);
+}
+
+/// The same pass on a team: pairs are evaluated in slices, then each disc gathers its pairs
+/// in ascending order (NeighborList::disc_pairs_), the order of the serial pass.
+template <class Normal, class Tangential, class Rolling, PassMode Mode>
+void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
+                   const LawParameters& params, double dt, PassTally& tally, WorkerTeam& team) {
+  const PairKernel<Normal, Tangential, Rolling> kernel{
+      normal_law<Normal>(params), params, d, list, geom, dt};
+  const std::size_t pairs = list.size(), n = d.size();
+  tally.clear();
+  auto& outcome = tally.pair_outcomes;
+  outcome.resize(pairs);
+  const int parts = team.size();
+  std::vector<double> ratio(static_cast<std::size_t>(parts), 0.0);
+  std::vector<std::size_t> worst(static_cast<std::size_t>(parts), pairs);
+  team.run([&](int t) {
+    const auto [begin, end] = slice(pairs, t, parts);
+    auto& r = ratio[static_cast<std::size_t>(t)];
+    for (std::size_t k = begin; k < end; ++k) {
+      const PairOutcome o = kernel(k);
+      outcome[k] = {o.touching, o.fx, o.fy, o.torque_i, o.torque_j, o.f_n, o.dx, o.dy};
+      if (o.touching && o.overlap_ratio > r) {
+        r = o.overlap_ratio;
+        worst[static_cast<std::size_t>(t)] = k;
+      }
+    }
+  });
+  auto& part = tally.disc_virial;
+  if constexpr (Mode != PassMode::forces) part.assign(4 * n, 0.0);
+  team.run([&](int t) {
+    const auto [begin, end] = slice(n, t, parts);
+    for (std::size_t i = begin; i < end; ++i) {
+      double fx = 0, fy = 0, tq = 0, ns = 0, w[4] = {0, 0, 0, 0};
+      for (auto s = list.disc_start_[i]; s < list.disc_start_[i + 1]; ++s) {
+        const auto k = static_cast<std::size_t>(list.disc_pairs_[static_cast<std::size_t>(s)]);
+        const PassTally::PairForces& o = outcome[k];
+        if (!o.touching) continue;
+        if (static_cast<std::size_t>(list.first_[k]) == i) {
+          fx += o.fx;
+          fy += o.fy;
+          tq += o.torque_i;
+          if constexpr (Mode != PassMode::forces) {
+            w[0] += o.fx * o.dx;
+            w[1] += o.fx * o.dy;
+            w[2] += o.fy * o.dx;
+            w[3] += o.fy * o.dy;
+          }
+        } else {
+          fx -= o.fx;
+          fy -= o.fy;
+          tq += o.torque_j;
+        }
+        ns += o.f_n;
+      }
+      d.fx[i] = fx;
+      d.fy[i] = fy;
+      d.torque[i] = Tangential::enabled || Rolling::enabled ? tq : 0.0;
+      d.normal_sum[i] = ns;
+      if constexpr (Mode != PassMode::forces) std::copy(w, w + 4, &part[4 * i]);
+    }
+  });
+  if constexpr (Mode != PassMode::forces) {
+    double total[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < 4; ++c) total[c] += part[4 * i + c];
+    std::copy(total, total + 4, &tally.virial[0][0]);
+  }
+  for (std::size_t t = 0; t < ratio.size(); ++t)
+    if (ratio[t] > tally.max_overlap_ratio) {
+      tally.max_overlap_ratio = ratio[t];
+      tally.worst_i = list.first_[worst[t]];
+      tally.worst_j = list.second_[worst[t]];
+    }
+}
+
+template <class Normal, class Tangential, class Rolling, PassMode Mode>
+void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
+                const LawParameters& params, double dt, PassTally& tally, WorkerTeam* team) {
+  // Output steps are rare: they keep the serial pass, which also lists the contacts.
+  if constexpr (Mode != PassMode::record) {
+    if (team && team->size() > 1) {
+      threaded_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally, *team);
+      return;
+    }
+  }
+  serial_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally);
 }
 
 template <class Normal, class Tangential, class Rolling>

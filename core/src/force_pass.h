@@ -13,6 +13,7 @@
 #include "shearcell/disc_state.h"
 #include "shearcell/scene.h"
 #include "shearcell/snapshot.h"
+#include "worker_team.h"
 
 namespace shearcell {
 
@@ -48,18 +49,29 @@ struct PassTally {
   std::vector<std::int32_t> contacts_of;  ///< contacts per disc
   std::vector<ContactForce> forces;
 
-  void clear() { *this = PassTally{std::move(contacts_of), std::move(forces)}; }
-  PassTally() = default;
+  // scratch of the threaded pass
+  struct PairForces {
+    bool touching;
+    double fx, fy, torque_i, torque_j, f_n, dx, dy;
+  };
+  std::vector<PairForces> pair_outcomes;
+  std::vector<double> disc_virial;
 
- private:
-  PassTally(std::vector<std::int32_t>&& c, std::vector<ContactForce>&& f)
-      : contacts_of(std::move(c)), forces(std::move(f)) {
-    forces.clear();
+  /// Zeroes every sum; the buffers keep their capacity.
+  void clear() {
+    PassTally fresh;
+    fresh.contacts_of = std::move(contacts_of);
+    fresh.forces = std::move(forces);
+    fresh.forces.clear();
+    fresh.pair_outcomes = std::move(pair_outcomes);
+    fresh.disc_virial = std::move(disc_virial);
+    *this = std::move(fresh);
   }
 };
 
+/// team may be null (or of one thread): the serial pass. Either gives the same bits.
 using ForcePassFn = void (*)(DiscState&, NeighborList&, const CellGeometry&, const LawParameters&,
-                             double dt, PassTally&);
+                             double dt, PassTally&, WorkerTeam* team);
 
 /// The instantiation for these laws and this mode.
 ForcePassFn select_force_pass(const LawParameters& laws, PassMode mode);

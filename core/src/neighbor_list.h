@@ -36,12 +36,18 @@ class NeighborList {
   std::size_t size() const { return first_.size(); }
   std::vector<std::int32_t> first_, second_;  ///< pair k = (first_[k], second_[k])
   PairSprings springs;
+  /// The pairs of each disc in ascending pair order (CSR): disc_pairs_[disc_start_[i] ..
+  /// disc_start_[i + 1]). Summing a disc's pairs in this order adds them in exactly the
+  /// order the serial pass does, so a threaded gather gives the same bits.
+  std::vector<std::int32_t> disc_start_, disc_pairs_;
 
   /// Active springs as a list (for checkpoints) and back.
   std::vector<ContactSpring> export_springs() const;
   void import_springs(const std::vector<ContactSpring>& springs);
 
  private:
+  void index_pairs_by_disc(std::size_t discs);
+
   double skin_ = 0;
   std::int64_t builds_ = 0;
   // scratch kept between builds to avoid reallocations

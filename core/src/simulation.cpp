@@ -81,6 +81,7 @@ struct Simulation::Impl {
 
   PassTally tally;
   Clock::time_point started;
+  WorkerTeam* team = nullptr;  ///< set while run() is on its way
 
   explicit Impl(const Scene& s, EngineOptions o) : scene(s), options(o), random(s.seed) {}
 
@@ -224,7 +225,7 @@ struct Simulation::Impl {
   }
 
   void initial_force_pass() {
-    pass_virial(d, list, geometry(), laws, dt, tally);
+    pass_virial(d, list, geometry(), laws, dt, tally, nullptr);
     apply_threshold();
     update_cell_forces();
   }
@@ -628,7 +629,7 @@ struct Simulation::Impl {
         barostat_x || barostat_y || compressing || record || (st && st->until.pressure_tolerance);
     (record        ? pass_record
      : need_virial ? pass_virial
-                   : pass_forces)(d, list, geometry(), laws, dt, tally);
+                   : pass_forces)(d, list, geometry(), laws, dt, tally, team);
     apply_threshold();
     update_cell_forces();
 
@@ -810,7 +811,7 @@ struct Simulation::Impl {
   void refresh_tally() {
     NeighborList copy = list;  // the pass advances springs: measure on a copy
     DiscState scratch = d;
-    pass_record(scratch, copy, geometry(), laws, dt, tally);
+    pass_record(scratch, copy, geometry(), laws, dt, tally, nullptr);
   }
 
   void outputs(RunObserver& obs, bool recorded, double wall_s) {
@@ -900,6 +901,13 @@ struct Simulation::Impl {
       return result;
     }
     started = Clock::now();
+    // The team lives for this call only; every return below ends it.
+    WorkerTeam workers(std::max(1, options.threads));
+    struct TeamScope {
+      WorkerTeam*& slot;
+      ~TeamScope() { slot = nullptr; }
+    } scope{team};
+    team = &workers;
     obs.on_start(info);
     auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
     const bool fresh = cursor.step == 0 && cursor.observables_written == 0;
@@ -1057,7 +1065,7 @@ ObservableRecord Simulation::measure() const {
   NeighborList copy = impl_->list;
   DiscState scratch = impl_->d;
   PassTally tally;
-  impl_->pass_record(scratch, copy, impl_->geometry(), impl_->laws, impl_->dt, tally);
+  impl_->pass_record(scratch, copy, impl_->geometry(), impl_->laws, impl_->dt, tally, nullptr);
   ObservableRecord r =
       shearcell::measure_observables(scratch, impl_->cell, tally, impl_->measure_context());
   r.step = impl_->cursor.step;

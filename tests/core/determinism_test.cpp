@@ -55,25 +55,11 @@ TEST(Determinism, SameSeedSameStateDifferentSeedDifferentState) {
   }
 }
 
-/// Keeps the checkpoint nearest to a given step.
-class CheckpointAt : public RunObserver {
- public:
-  explicit CheckpointAt(std::int64_t step) : step_(step) {}
-  void on_checkpoint(const Snapshot& s) override {
-    if (!kept && s.cursor.step >= step_) kept = s;
-  }
-  std::optional<Snapshot> kept;
-
- private:
-  std::int64_t step_;
-};
-
 TEST(Determinism, ResumedRunEndsBitIdentical) {
   for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
     Scene scene = generated_scene(type, 7);
     scene.output.checkpoint_every = Interval{IntervalUnit::steps, 400};
     Simulation whole(scene);
-    CheckpointAt probe(0);
     // take a checkpoint inside the shear stage, after the compression
     RunObserver none;
     CancelToken cancel;
@@ -114,6 +100,31 @@ TEST(Determinism, CancelStopsCleanlyWithACheckpoint) {
   ASSERT_TRUE(obs.last);
   EXPECT_EQ(obs.last->cursor.step, sim.cursor().step);
   EXPECT_EQ(obs.last->cursor.stage_index, 1);
+}
+
+}  // namespace
+}  // namespace shearcell
+
+namespace shearcell {
+namespace {
+
+TEST(Determinism, ThreadCountDoesNotChangeTheRun) {
+  for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
+    Scene scene = generated_scene(type, 11);
+    std::uint64_t reference = 0;
+    for (int threads : {1, 2, 3}) {
+      EngineOptions options;
+      options.threads = threads;
+      Simulation sim(scene, options);
+      RunObserver none;
+      CancelToken cancel;
+      ASSERT_EQ(sim.run(none, cancel).status, RunStatus::succeeded);
+      if (threads == 1)
+        reference = sim.state_hash();
+      else
+        EXPECT_EQ(sim.state_hash(), reference) << threads << " threads, " << to_string(type);
+    }
+  }
 }
 
 }  // namespace

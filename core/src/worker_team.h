@@ -1,0 +1,42 @@
+// Threads for the loops of one step, alive only during Simulation::run (the engine starts
+// no thread that outlives a call). run(tasks, f) calls f(task) for every task index on the
+// team, the calling thread included, and returns when all are done. Workers spin briefly
+// between steps, then yield, so an oversubscribed machine is not starved.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <thread>
+#include <vector>
+
+namespace shearcell {
+
+class WorkerTeam {
+ public:
+  explicit WorkerTeam(int threads);
+  ~WorkerTeam();
+  WorkerTeam(const WorkerTeam&) = delete;
+  WorkerTeam& operator=(const WorkerTeam&) = delete;
+
+  int size() const { return static_cast<int>(workers_.size()) + 1; }
+  /// Calls task(t) for t in [0, size()); t = 0 on the calling thread.
+  void run(const std::function<void(int)>& task);
+
+ private:
+  void work(int index);
+
+  std::vector<std::thread> workers_;
+  const std::function<void(int)>* task_ = nullptr;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stopping_{false};
+};
+
+/// [begin, end) of part `part` of `parts` equal slices of n items.
+inline std::pair<std::size_t, std::size_t> slice(std::size_t n, int part, int parts) {
+  const auto p = static_cast<std::size_t>(part), k = static_cast<std::size_t>(parts);
+  return {n * p / k, n * (p + 1) / k};
+}
+
+}  // namespace shearcell
