@@ -117,6 +117,10 @@ bool Service::start(std::string& error) {
   }
   executor_->start();
   http_thread_ = std::thread([this] { http_->listen_after_bind(); });
+  // Server::stop() is a no-op until the accept loop runs: wait for it, so that an early
+  // stop() cannot leave the loop running and its join hanging.
+  for (int i = 0; i < 500 && !http_->is_running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   janitor_ = std::thread([this] {
     std::unique_lock lock(janitor_mutex_);
     while (!stopped_) {

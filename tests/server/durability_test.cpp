@@ -20,7 +20,7 @@ TEST_F(Durability, StopInterruptsAndRestartResumes) {
   const std::string done = submit(load_scene());
   wait_for(done, {"succeeded"});
   json scene = long_scene();
-  scene["protocol"][1]["strain"] = 0.3;
+  scene["protocol"][1]["strain"] = 1.5;
   const std::string running = submit(scene);
   const std::string queued = submit(load_scene());
   // Let it shear past a few checkpoints.
@@ -109,6 +109,34 @@ TEST_F(Durability, SecondDaemonOnTheSameDataDirOrPortIsRefused) {
   EXPECT_FALSE(third.start(error));
   EXPECT_NE(error.find("cannot bind"), std::string::npos) << error;
   std::filesystem::remove_all(same_port.data_dir);
+}
+
+}  // namespace
+}  // namespace shearcell::server::test
+
+namespace shearcell::server::test {
+namespace {
+
+TEST_F(Durability, MaxDiskFailsAJobBeforeItStarts) {
+  config.max_disk = 1;  // any store is above one byte
+  start();
+  const std::string id = submit(load_scene());
+  const json job = wait_for(id, {"failed"}, 20);
+  EXPECT_EQ(job["error"]["kind"], "resource_limit");
+  EXPECT_TRUE(job["timings"]["started_at"].is_null()) << "it never started";
+}
+
+TEST_F(Durability, RetainDaysExpiresFinishedJobs) {
+  config.retain_days = 1.0 / 86400.0;  // one second
+  start();
+  const std::string id = submit(load_scene());
+  wait_for(id, {"succeeded"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  restart();  // the janitor runs at start, then every minute
+  for (int i = 0; i < 50 && std::filesystem::exists(data_dir + "/jobs/" + id); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_FALSE(std::filesystem::exists(data_dir + "/jobs/" + id));
+  expect_problem(client()->Get(("/v1/jobs/" + id).c_str()), 404, "job-not-found");
 }
 
 }  // namespace

@@ -33,7 +33,8 @@ TEST_F(JobsApi, JobRunsToSuccessWithEveryView) {
   const json created = json::parse(r->body);
   const std::string id = created["id"];
   EXPECT_EQ(r->get_header_value("Location"), "/v1/jobs/" + id);
-  EXPECT_EQ(created["state"], "queued");
+  // A free worker may already have taken it by the time the answer is written.
+  EXPECT_TRUE(created["state"] == "queued" || created["state"] == "running") << created["state"];
   EXPECT_EQ(created["scene"]["name"], "server-test");
 
   const json job = wait_for(id, {"succeeded", "failed"});
