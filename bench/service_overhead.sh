@@ -15,10 +15,16 @@ trap 'kill -TERM $PID 2>/dev/null; wait $PID 2>/dev/null; rm -rf "$WORK"' EXIT
 for _ in $(seq 1 50); do grep -q listening "$WORK/err" && break; sleep 0.1; done
 PORT=$(grep -o '"event":"listening"[^}]*' "$WORK/err" | grep -o '"port":[0-9]*' | cut -d: -f2)
 echo "machine: $(nproc) cores, $(uname -sr); commit $(git rev-parse --short HEAD 2>/dev/null || echo '?')"
-/usr/bin/python3 - "$PORT" "$RUNS" tests/server/scenes/small.json <<'PY'
-import json, statistics, sys, threading, time, urllib.request
+/usr/bin/python3 - "$PORT" "$RUNS" tests/server/scenes/small.json "$PID" <<'PY'
+import json, os, statistics, sys, threading, time, urllib.request
 
-port, runs, scene_path = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+port, runs, scene_path, pid = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3], sys.argv[4]
+TICK = os.sysconf("SC_CLK_TCK")
+
+def daemon_cpu():
+    # utime + stime of the whole daemon (workers and HTTP threads), seconds
+    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / TICK
 base = f"http://127.0.0.1:{port}"
 scene = json.load(open(scene_path))
 scene["protocol"][1]["strain"] = 0.5
@@ -32,6 +38,7 @@ def call(method, path, body=None):
         return json.loads(r.read() or b"null")
 
 def run(consumers):
+    cpu0 = daemon_cpu()
     job = call("POST", "/v1/jobs", scene)["id"]
     threads = []
     if consumers:
@@ -58,16 +65,23 @@ def run(consumers):
     for t in threads:
         t.join()
     assert doc["state"] == "succeeded", doc["error"]
-    return doc["timings"]["run_s"], doc["last_seq"]
+    return doc["timings"]["run_s"], doc["last_seq"], daemon_cpu() - cpu0
 
-plain, live = [], []
+plain, live, cpu_plain, cpu_live = [], [], [], []
 for i in range(runs):  # interleaved, so drift of the machine hits both alike
-    plain.append(run(False)[0])
-    s, events = run(True)
+    s, _, c = run(False)
+    plain.append(s)
+    cpu_plain.append(c)
+    s, events, c = run(True)
     live.append(s)
+    cpu_live.append(c)
 mp, ml = statistics.median(plain), statistics.median(live)
-print(f"streaming overhead: run_s median {mp:.3f} s without consumers, {ml:.3f} s with an "
-      f"NDJSON stream + long-poll ({events} events/run): {100 * (ml - mp) / mp:+.1f} %")
+cp, cl = statistics.median(cpu_plain), statistics.median(cpu_live)
+print(f"streaming overhead, wall: run_s median {mp:.3f} s without consumers, {ml:.3f} s with an "
+      f"NDJSON stream + long-poll ({events} events/run): {100 * (ml - mp) / mp:+.1f} % "
+      f"(spread of single runs: {min(plain):.3f}-{max(plain):.3f} s)")
+print(f"streaming overhead, daemon CPU (all threads): {cp:.3f} s vs {cl:.3f} s per run: "
+      f"{100 * (cl - cp) / cp:+.1f} %")
 
 # Latency of GET /v1/jobs/{id} under load: a long job running, 4 streams open, 4 clients.
 long_scene = dict(scene)

@@ -66,6 +66,17 @@ std::vector<Event> EventLog::after(std::int64_t after, std::size_t limit) const 
   return out;
 }
 
+std::vector<EventLine> EventLog::lines_after(std::int64_t after, std::size_t limit) const {
+  std::lock_guard lock(mutex_);
+  std::vector<EventLine> out;
+  const auto first = static_cast<std::size_t>(std::max<std::int64_t>(after, 0));
+  for (std::size_t i = first; i < events_.size(); ++i) {
+    out.push_back({events_[i].seq, events_[i].type, events_[i].line});
+    if (limit > 0 && out.size() >= limit) break;
+  }
+  return out;
+}
+
 EventPage EventLog::observables_after(std::int64_t after, std::size_t limit) const {
   std::lock_guard lock(mutex_);
   EventPage page;

@@ -196,7 +196,7 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
   return diff == 0;
 }
 
-std::string sse_frame(const Event& e) {
+std::string sse_frame(const EventLine& e) {
   return "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + e.line + "\n\n";
 }
 
@@ -450,7 +450,7 @@ void HttpApi::install(httplib::Server& server) {
           if (*first && sse) out = "retry: 2000\n\n";
           *first = false;
           bool ended = false;
-          for (const auto& e : job->events.after(*cursor, 256)) {
+          for (const auto& e : job->events.lines_after(*cursor, 256)) {
             out += sse ? sse_frame(e) : e.line + "\n";
             *cursor = e.seq;
             if (e.type == "end") {

@@ -23,6 +23,13 @@ struct Event {
   std::string line;  ///< the compact JSON text of the whole event (no newline)
 };
 
+/// What a stream writes: the event's text, without copying its JSON tree.
+struct EventLine {
+  std::int64_t seq = 0;
+  std::string type;
+  std::string line;
+};
+
 struct EventPage {
   std::vector<nlohmann::json> items;
   std::int64_t next = 0;  ///< cursor to pass as `after` next time
@@ -37,6 +44,8 @@ class EventLog {
   std::int64_t append(const std::string& type, nlohmann::json data, bool sync = false);
   /// Events with seq > after, at most limit (0 = all), as their JSON lines.
   std::vector<Event> after(std::int64_t after, std::size_t limit = 0) const;
+  /// The same window as after(), text only (streams copy no JSON trees).
+  std::vector<EventLine> lines_after(std::int64_t after, std::size_t limit) const;
   /// Observable records with seq > after, at most limit.
   EventPage observables_after(std::int64_t after, std::size_t limit) const;
   /// Blocks until an event with seq > after exists, the timeout passes, or wake_all().
