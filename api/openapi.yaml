@@ -11,6 +11,9 @@ info:
     Non-finite numbers are never written: a record that would hold one fails the job
     with `numerical_instability`.
 
+    A known path asked with a method it does not take answers 405 (method-not-allowed)
+    with an `Allow` header; an unknown path 404 (not-found).
+
     Streams and long-polls hold one HTTP thread each; their number is capped
     (`--max-streams`, below `--http-threads`) and a request beyond the cap gets 503 with
     `Retry-After`. Long-polls at the cap answer at once instead of waiting.

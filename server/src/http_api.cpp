@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/id_generator.h"
@@ -268,6 +269,38 @@ void HttpApi::install(httplib::Server& server) {
     res.body.clear();
     send_problem(res, 500, "internal", "the request failed inside the service: " + what);
   });
+
+  // Known paths with a method they do not take: 405 with Allow, not the library's 400/404.
+  const std::vector<std::pair<std::string, std::string>> allowed{
+      {"/healthz", "GET"},
+      {"/readyz", "GET"},
+      {"/metrics", "GET"},
+      {"/v1/service-info", "GET"},
+      {"/v1/jobs", "GET, POST"},
+      {R"(/v1/jobs/([^/]+))", "GET, DELETE"},
+      {R"(/v1/jobs/([^/]+)/cancel)", "POST"},
+      {R"(/v1/jobs/([^/]+)/(observables|events|log|trajectory|analysis))", "GET"},
+      {"/v1/sweeps", "POST"},
+      {R"(/v1/sweeps/([^/]+))", "GET"},
+      {R"(/v1/sweeps/([^/]+)/cancel)", "POST"},
+  };
+  for (const auto& [pattern, allow] : allowed) {
+    auto refuse = [allow = allow](const Request& req, Response& res) {
+      res.set_header("Allow", allow);
+      send_problem(res, 405, "method-not-allowed",
+                   req.method + " is not a method of " + req.path + "; allowed: " + allow);
+    };
+    auto refuse_body = [refuse](const Request& req, Response& res,
+                                const httplib::ContentReader& reader) {
+      drain_body(req, reader);
+      refuse(req, res);
+    };
+    if (allow.find("GET") == std::string::npos) server.Get(pattern, refuse);
+    if (allow.find("POST") == std::string::npos) server.Post(pattern, refuse_body);
+    if (allow.find("DELETE") == std::string::npos) server.Delete(pattern, refuse);
+    server.Put(pattern, refuse_body);
+    server.Patch(pattern, refuse_body);
+  }
 
   // ---- service ---------------------------------------------------------------------------
   server.Get("/healthz", [](const Request&, Response& res) {

@@ -23,6 +23,14 @@ TEST_F(JobsApi, ServiceEndpointsAnswer) {
   EXPECT_NE(m->body.find("shearcell_queue_length 0"), std::string::npos);
   EXPECT_NE(m->body.find("shearcell_http_requests_total"), std::string::npos);
   expect_problem(client()->Get("/no/such/route"), 404, "not-found");
+  // A known path with a method it does not take.
+  auto put = client()->Put("/v1/jobs", "{}", "application/json");
+  expect_problem(put, 405, "method-not-allowed");
+  EXPECT_EQ(put->get_header_value("Allow"), "GET, POST");
+  expect_problem(client()->Delete("/v1/jobs"), 405, "method-not-allowed");
+  expect_problem(client()->Get("/v1/jobs/j00000000000000000000/cancel"), 405, "method-not-allowed");
+  expect_problem(client()->Post("/v1/jobs/j00000000000000000000/log"), 405, "method-not-allowed");
+  EXPECT_EQ(get_json("/healthz").value("status", ""), "ok");
 }
 
 TEST_F(JobsApi, JobRunsToSuccessWithEveryView) {

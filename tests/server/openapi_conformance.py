@@ -67,8 +67,9 @@ def load_operations(path):
 def code_routes():
     src = open(os.path.join(ROOT, "server/src/http_api.cpp")).read()
     routes = set()
-    for m in re.finditer(r'server\.(Get|Post|Delete|Put|Patch)\(\s*(?:R"\()?"?([^"()]*(?:\(\[\^/\]\+\)[^"()]*)*)', src):
-        path = m.group(2).replace("([^/]+)", "{id}")
+    # Literal routes only: the 405 refusals are registered from a table, not literals.
+    for m in re.finditer(r'server\.(Get|Post|Delete|Put|Patch)\(\s*(?:R"\((.*?)\)"|"([^"]*)")\s*,', src):
+        path = (m.group(2) or m.group(3)).replace("([^/]+)", "{id}")
         routes.add((path, m.group(1).lower()))
     return routes
 
