@@ -410,14 +410,17 @@ std::map<std::string, std::int64_t> JobManager::count_by_state() const {
 void JobManager::expire_old_jobs() {
   if (config_.retain_days <= 0) return;
   const double cutoff = now_unix() - config_.retain_days * 86400.0;
-  std::vector<std::string> old;
+  std::vector<std::shared_ptr<Job>> all;
   {
     std::lock_guard lock(mutex_);
-    for (const auto& [id, job] : jobs_) {
-      std::lock_guard jl(job->mutex);
-      if (is_terminal(job->state) && job->finished_unix > 0 && job->finished_unix < cutoff)
-        old.push_back(id);
-    }
+    for (const auto& [id, job] : jobs_) all.push_back(job);
+  }
+  // Job locks are taken without the registry lock held: recover() nests them the other way.
+  std::vector<std::string> old;
+  for (const auto& job : all) {
+    std::lock_guard jl(job->mutex);
+    if (is_terminal(job->state) && job->finished_unix > 0 && job->finished_unix < cutoff)
+      old.push_back(job->id);
   }
   for (const auto& id : old) remove(id);
 }
