@@ -794,6 +794,7 @@ struct Simulation::Impl {
     const Stage* st = stage();
     if (st && st->kind == StageKind::shear) obs.on_contact_forces(r, tally.forces);
     ++cursor.observables_written;
+    cursor.last_record_step = cursor.step;
   }
 
   void emit_frame(RunObserver& obs) {
@@ -965,9 +966,12 @@ struct Simulation::Impl {
           }
         }
       }
-      // Every stage ends with a record, so its final state is always on file.
-      refresh_tally();
-      emit_observables(obs);
+      // Every stage ends with a record, so its final state is always on file (once: the
+      // schedule may have just written it).
+      if (cursor.last_record_step != cursor.step) {
+        refresh_tally();
+        emit_observables(obs);
+      }
       ++cursor.stage_index;
       if (stage()) enter_stage();
     }

@@ -61,3 +61,27 @@ TEST(LawSelection, StageOverrideReplacesTheScenesModel) {
 
 }  // namespace
 }  // namespace shearcell
+
+namespace shearcell {
+namespace {
+
+TEST(Outputs, AStageEndOnAScheduledStepGivesOneRecord) {
+  Scene scene =
+      testing::listed_scene(oblique_pair(), {20, 20}, testing::hertz(1e5), 1e-4, 1000, false);
+  scene.output.observables_every = Interval{IntervalUnit::steps, 100};
+  scene.protocol.push_back(scene.protocol[0]);  // two stages, both ending on the schedule
+  class Steps : public RunObserver {
+   public:
+    void on_observables(const ObservableRecord& r) override { steps.push_back(r.step); }
+    std::vector<std::int64_t> steps;
+  } seen;
+  Simulation sim(scene);
+  CancelToken cancel;
+  ASSERT_EQ(sim.run(seen, cancel).status, RunStatus::succeeded);
+  ASSERT_EQ(seen.steps.size(), 21u);  // steps 0, 100, ..., 2000
+  for (std::size_t k = 0; k < seen.steps.size(); ++k)
+    EXPECT_EQ(seen.steps[k], static_cast<std::int64_t>(100 * k));
+}
+
+}  // namespace
+}  // namespace shearcell

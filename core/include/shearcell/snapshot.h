@@ -58,6 +58,7 @@ struct RunCursor {
   double stage_strain = 0;
   std::int64_t observables_written = 0;  ///< records emitted so far
   std::int64_t frames_written = 0;       ///< frames emitted so far
+  std::int64_t last_record_step = -1;    ///< step of the last record (a stage end adds no twin)
   double next_observables = 0;           ///< next output point, in the interval's unit
   double next_frame = 0;
   double next_checkpoint = 0;

@@ -67,6 +67,7 @@ const std::pair<const char*, std::int64_t RunCursor::*> kCursorInts[] = {
     {"stage_step", &RunCursor::stage_step},
     {"observables_written", &RunCursor::observables_written},
     {"frames_written", &RunCursor::frames_written},
+    {"last_record_step", &RunCursor::last_record_step},
 };
 const std::pair<const char*, double RunCursor::*> kCursorDoubles[] = {
     {"time", &RunCursor::time},
