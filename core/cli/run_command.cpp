@@ -87,14 +87,7 @@ int run_command(const std::vector<std::string>& args) {
       cl.integer("--stop-after-steps", 1, std::numeric_limits<long long>::max());
 
   const SceneFile file(cl.positionals()[0]);
-  if (!file.read_error().empty()) {
-    std::fprintf(stderr, "shearcell: %s\n", file.read_error().c_str());
-    return exit_usage;
-  }
-  if (!file.ok()) {
-    std::fputs(file.error_report().c_str(), stderr);
-    return exit_usage;
-  }
+  if (file.report_if_unusable()) return exit_usage;
   const Scene& scene = file.scene();
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   if (tty) options.progress_interval_s = 0.25;

@@ -1,5 +1,7 @@
 #include "scene_file.h"
 
+#include <cstdio>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -40,6 +42,18 @@ std::string SceneFile::error_report() const {
     out += path_ + ": " + (e.pointer.empty() ? "(document)" : e.pointer) + ": " + e.detail + "\n";
   }
   return out;
+}
+
+bool SceneFile::report_if_unusable() const {
+  if (!read_error_.empty()) {
+    std::fprintf(stderr, "shearcell: %s\n", read_error_.c_str());
+    return true;
+  }
+  if (ok()) return false;
+  std::fputs(error_report().c_str(), stderr);
+  std::fprintf(stderr, "shearcell: %zu problem%s in %s\n", errors_.size(),
+               errors_.size() == 1 ? "" : "s", path_.c_str());
+  return true;
 }
 
 }  // namespace shearcell::cli

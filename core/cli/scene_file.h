@@ -27,6 +27,9 @@ class SceneFile {
 
   /// Every problem, one per line: "scene.json: /particles/count: must be > 0".
   std::string error_report() const;
+  /// When the file cannot be used, prints why (the read error, or every problem and their
+  /// count) to stderr and returns true.
+  bool report_if_unusable() const;
 
  private:
   std::string path_, text_, read_error_;

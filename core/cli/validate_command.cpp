@@ -26,16 +26,7 @@ int validate_command(const std::vector<std::string>& args) {
   }
   if (cl.positionals().size() != 1) throw UsageError("validate takes exactly one SCENE.json");
   const SceneFile file(cl.positionals()[0]);
-  if (!file.read_error().empty()) {
-    std::fprintf(stderr, "shearcell: %s\n", file.read_error().c_str());
-    return exit_usage;
-  }
-  if (!file.ok()) {
-    std::fputs(file.error_report().c_str(), stderr);
-    std::fprintf(stderr, "shearcell: %zu problem%s in %s\n", file.errors().size(),
-                 file.errors().size() == 1 ? "" : "s", file.path().c_str());
-    return exit_usage;
-  }
+  if (file.report_if_unusable()) return exit_usage;
   try {
     const auto sim = make_simulation(file.scene(), EngineOptions{}, std::nullopt);
     if (const auto& f = sim->setup_failure()) {

@@ -88,6 +88,13 @@ bool place_without_overlap(const std::vector<double>& radii, double w, double y0
   return true;
 }
 
+Failure placement_failure(std::size_t disc) {
+  return Failure{
+      "invalid_scene",
+      "could not place disc " + std::to_string(disc) + " without overlap in the dilute start",
+      std::nullopt, static_cast<std::int64_t>(disc), "lower particles.initial_solid_fraction"};
+}
+
 }  // namespace
 
 GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
@@ -130,11 +137,7 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
     out.cell.bottom_y = 0;
     out.cell.top_y = gap + 2 * rw;
     if (!place_without_overlap(radii, lx, rw, gap, false, random, px, py, failed)) {
-      out.failure = Failure{
-          "invalid_scene",
-          "could not place disc " + std::to_string(failed) + " without overlap in the dilute start",
-          std::nullopt, static_cast<std::int64_t>(failed),
-          "lower particles.initial_solid_fraction"};
+      out.failure = placement_failure(failed);
       return out;
     }
     for (std::size_t i = 0; i < radii.size(); ++i)
@@ -158,10 +161,7 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
   out.cell.lx = lx;
   out.cell.ly = ly;
   if (!place_without_overlap(radii, lx, 0, ly, true, random, px, py, failed)) {
-    out.failure = Failure{
-        "invalid_scene",
-        "could not place disc " + std::to_string(failed) + " without overlap in the dilute start",
-        std::nullopt, static_cast<std::int64_t>(failed), "lower particles.initial_solid_fraction"};
+    out.failure = placement_failure(failed);
     return out;
   }
   for (std::size_t i = 0; i < radii.size(); ++i)

@@ -73,7 +73,6 @@ struct Simulation::Impl {
   bool torque_active = false, spin_any = false;
   bool barostat_x = false, barostat_y = false;
   double shear_target_rate = 0;
-  double wall_speed = 0;
 
   // bookkeeping of the neighbour list (derived)
   std::vector<double> disp_x, disp_y;
@@ -104,7 +103,7 @@ struct Simulation::Impl {
   void derive_constants() {
     n_free = 0;
     free_area = 0;
-    double diam = 0, r_max = 0, r_mean = 0;
+    double diam = 0;
     top_wall.clear();
     for (std::size_t i = 0; i < d.size(); ++i) {
       if (d.kind[i] == DiscKind::top_wall) top_wall.push_back(i);
@@ -112,14 +111,11 @@ struct Simulation::Impl {
       ++n_free;
       free_area += std::numbers::pi * d.radius[i] * d.radius[i];
       diam += 2 * d.radius[i];
-      r_max = std::max(r_max, d.radius[i]);
     }
     mean_diameter = n_free ? diam / double(n_free) : 1.0;
-    r_mean = 0.5 * mean_diameter;
-    skin = scene.integration.skin > 0 ? scene.integration.skin : 0.3 * r_mean;
+    skin = scene.integration.skin > 0 ? scene.integration.skin : 0.3 * 0.5 * mean_diameter;
     disp_x.assign(d.size(), 0);
     disp_y.assign(d.size(), 0);
-    (void)r_max;
   }
 
   bool check_cell() {
@@ -777,8 +773,8 @@ struct Simulation::Impl {
             laws.has_tangential};
   }
 
-  ObservableRecord make_record() const {
-    ObservableRecord r = measure_observables(d, cell, tally, measure_context());
+  ObservableRecord make_record(const PassTally& measured) const {
+    ObservableRecord r = measure_observables(d, cell, measured, measure_context());
     r.step = cursor.step;
     r.time = cursor.time;
     r.strain = cursor.strain;
@@ -789,7 +785,7 @@ struct Simulation::Impl {
   }
 
   void emit_observables(RunObserver& obs) {
-    const ObservableRecord r = make_record();
+    const ObservableRecord r = make_record(tally);
     obs.on_observables(r);
     const Stage* st = stage();
     if (st && st->kind == StageKind::shear) obs.on_contact_forces(r, tally.forces);
@@ -808,12 +804,17 @@ struct Simulation::Impl {
     ++cursor.frames_written;
   }
 
-  /// Makes the tally describe the current state (for outputs outside the schedule).
-  void refresh_tally() {
-    NeighborList copy = list;  // the pass advances springs: measure on a copy
+  /// A recording pass over the state as it is, on copies: the pass advances springs.
+  PassTally record_now() const {
+    NeighborList copy = list;
     DiscState scratch = d;
-    pass_record(scratch, copy, geometry(), laws, dt, tally, nullptr);
+    PassTally fresh;
+    pass_record(scratch, copy, geometry(), laws, dt, fresh, nullptr);
+    return fresh;
   }
+
+  /// Makes the tally describe the current state (for outputs outside the schedule).
+  void refresh_tally() { tally = record_now(); }
 
   void outputs(RunObserver& obs, bool recorded, double wall_s) {
     const Interval oi = observables_interval();
@@ -1066,16 +1067,7 @@ Snapshot Simulation::snapshot() const {
   return impl_->snapshot();
 }
 ObservableRecord Simulation::measure() const {
-  NeighborList copy = impl_->list;
-  DiscState scratch = impl_->d;
-  PassTally tally;
-  impl_->pass_record(scratch, copy, impl_->geometry(), impl_->laws, impl_->dt, tally, nullptr);
-  ObservableRecord r =
-      shearcell::measure_observables(scratch, impl_->cell, tally, impl_->measure_context());
-  r.step = impl_->cursor.step;
-  r.time = impl_->cursor.time;
-  r.strain = impl_->cursor.strain;
-  return r;
+  return impl_->make_record(impl_->record_now());
 }
 std::uint64_t Simulation::state_hash() const {
   return impl_->hash();
