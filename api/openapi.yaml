@@ -675,6 +675,7 @@ components:
         executor: {type: string}
         workers: {type: integer}
         threads_per_job: {type: integer}
+        worker_nice: {type: integer, minimum: 0, maximum: 19, description: nice levels the simulation threads run below the HTTP threads}
         auth: {type: string, enum: [none, bearer]}
         limits:
           type: object

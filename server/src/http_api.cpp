@@ -333,6 +333,7 @@ void HttpApi::install(httplib::Server& server) {
                {"executor", "local"},
                {"workers", config_.workers},
                {"threads_per_job", config_.threads_per_job},
+               {"worker_nice", config_.worker_nice},
                {"auth", config_.token.empty() ? "none" : "bearer"},
                {"limits",
                 {{"max_queue", config_.max_queue},

@@ -2,13 +2,15 @@
 
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/job_runner.h"
+#include "shearcell/server/worker_priority.h"
 
 namespace shearcell::server {
 
-LocalExecutor::LocalExecutor(int workers, int threads_per_job, std::size_t max_queue,
-                             JobListener& listener)
+LocalExecutor::LocalExecutor(int workers, int threads_per_job, int worker_nice,
+                             std::size_t max_queue, JobListener& listener)
     : workers_(workers),
       threads_per_job_(threads_per_job),
+      worker_nice_(worker_nice),
       listener_(listener),
       queue_(max_queue) {}
 
@@ -51,6 +53,7 @@ std::size_t LocalExecutor::running() const {
 }
 
 void LocalExecutor::work() {
+  deprioritize_this_thread(worker_nice_, "sc-worker");
   while (auto spec = queue_.pop()) {
     auto token = std::make_shared<CancelToken>();
     {

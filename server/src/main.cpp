@@ -41,15 +41,12 @@ int main(int argc, char** argv) {
   }
   const ServerConfig& c = service.config();
   // Always printed, whatever --log-level: scripts read the actual port from this line.
-  const nlohmann::json line = {{"time", rfc3339_now()},
-                               {"level", "info"},
-                               {"event", "listening"},
-                               {"bind", c.bind},
-                               {"port", service.port()},
-                               {"data_dir", c.data_dir},
-                               {"workers", c.workers},
-                               {"threads_per_job", c.threads_per_job},
-                               {"version", SHEARCELL_VERSION_STRING}};
+  const nlohmann::json line = {
+      {"time", rfc3339_now()},        {"level", "info"},
+      {"event", "listening"},         {"bind", c.bind},
+      {"port", service.port()},       {"data_dir", c.data_dir},
+      {"workers", c.workers},         {"threads_per_job", c.threads_per_job},
+      {"worker_nice", c.worker_nice}, {"version", SHEARCELL_VERSION_STRING}};
   std::fprintf(stderr, "%s\n", line.dump().c_str());
   std::fflush(stderr);
   int sig = 0;

@@ -38,12 +38,13 @@ std::string trim(std::string s) {
 
 std::string usage_text() {
   return "usage: shearcelld [--port P] [--bind ADDR] [--data-dir DIR] [--workers W]\n"
-         "                  [--threads-per-job T] [--allow-oversubscribe] [--token-file F]\n"
+         "                  [--threads-per-job T] [--worker-nice 0-19] [--allow-oversubscribe]\n"
+         "                  [--token-file F]\n"
          "                  [--max-queue N] [--max-particles N] [--max-steps N]\n"
          "                  [--max-body-bytes N] [--max-streams N] [--http-threads N]\n"
          "                  [--retain-days D] [--max-disk BYTES] [--heartbeat-s S]\n"
          "                  [--log-level debug|info|warn|error]\n"
-         "defaults: 127.0.0.1:8080, ./data, 1 worker x 1 thread; port 0 = ephemeral\n";
+         "defaults: 127.0.0.1:8080, ./data, 1 worker x 1 thread at nice +10; port 0 = ephemeral\n";
 }
 
 ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
@@ -97,6 +98,12 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
        })},
       {"--workers", positive_int(c.workers, 1)},
       {"--threads-per-job", positive_int(c.threads_per_job, 1)},
+      {"--worker-nice", Setter([&](const std::string& v) {
+         int x = -1;
+         if (!parse_number(v, x) || x < 0 || x > 19) return false;
+         c.worker_nice = x;
+         return true;
+       })},
       {"--token-file", Setter([&](const std::string& v) {
          c.token_file = v;
          return !v.empty();

@@ -67,7 +67,7 @@ bool Service::start(std::string& error) {
   jobs_ = std::make_unique<JobManager>(config_, *store_, *metrics_);
   sweeps_ = std::make_unique<SweepManager>(*jobs_, *store_);
   executor_ = std::make_unique<LocalExecutor>(config_.workers, config_.threads_per_job,
-                                              config_.max_queue, *jobs_);
+                                              config_.worker_nice, config_.max_queue, *jobs_);
   jobs_->set_executor(executor_.get());
   const auto started = std::chrono::steady_clock::now();
   api_ = std::make_unique<HttpApi>(config_, *jobs_, *sweeps_, *metrics_, *gate_, [this, started] {

@@ -1,6 +1,9 @@
 // Routes of service.md answering with their contract: the job lifecycle, listing and
 // paging, idempotency, cancel and delete, sweeps, from_job, the service endpoints.
+#include <iterator>
+
 #include "service_fixture.h"
+#include "shearcell/server/worker_priority.h"
 
 namespace shearcell::server::test {
 namespace {
@@ -213,6 +216,58 @@ TEST_F(JobsApi, CancelAndDeleteFollowTheStateMachine) {
   EXPECT_EQ(d->status, 204);
   EXPECT_FALSE(std::filesystem::exists(data_dir + "/jobs/" + running));
   expect_problem(client()->Get(("/v1/jobs/" + running).c_str()), 404, "job-not-found");
+}
+
+namespace {
+struct ThreadPriority {
+  std::string name;
+  int nice = 0;
+};
+/// Name and nice value of every thread of this process, from /proc.
+std::vector<ThreadPriority> thread_priorities() {
+  std::vector<ThreadPriority> out;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream stat(task.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto open = text.find('('), close = text.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;  // thread ended
+    std::istringstream rest(text.substr(close + 2));
+    std::vector<std::string> fields{std::istream_iterator<std::string>(rest), {}};
+    if (fields.size() < 17) continue;
+    out.push_back({text.substr(open + 1, close - open - 1), std::stoi(fields[16])});  // field 19
+  }
+  return out;
+}
+}  // namespace
+
+TEST_F(JobsApi, SimulationThreadsRunBelowTheHttpThreads) {
+  config.worker_nice = 7;
+  config.threads_per_job = 2;
+  start();
+  const std::string id = submit(long_scene());
+  wait_for(id, {"running"});
+  // The listing must see the engine team too: wait for its threads to be up.
+  const int base = this_thread_nice();  // the daemon's own level
+  std::vector<ThreadPriority> workers;
+  for (int i = 0; i < 200 && workers.size() < 2; ++i) {
+    workers.clear();
+    for (const auto& t : thread_priorities())
+      if (t.name == "sc-worker") workers.push_back(t);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GE(workers.size(), 2u) << "the worker and its engine thread";
+  for (const auto& w : workers) EXPECT_EQ(w.nice, std::min(19, base + 7));
+  int http_like = 0;  // every other thread keeps the daemon's priority
+  for (const auto& t : thread_priorities())
+    if (t.name != "sc-worker") {
+      EXPECT_EQ(t.nice, base) << t.name;
+      ++http_like;
+    }
+  EXPECT_GT(http_like, config.http_threads);
+  const json info = json::parse(client()->Get("/v1/service-info")->body);
+  EXPECT_EQ(info["worker_nice"], 7);
+  client()->Post(("/v1/jobs/" + id + "/cancel").c_str());
+  wait_for(id, {"cancelled"});
 }
 
 TEST_F(JobsApi, FinishedJobCannotBeCancelledAndRunningHasNoTrajectory) {

@@ -20,6 +20,7 @@ TEST(ServerConfig, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(p.config->port, 8080);
   EXPECT_EQ(p.config->data_dir, "./data");
   EXPECT_EQ(p.config->workers, 1);
+  EXPECT_EQ(p.config->worker_nice, 10);
   EXPECT_LT(p.config->max_streams, p.config->http_threads);
 }
 
@@ -70,6 +71,11 @@ TEST(ServerConfig, RefusesBadValues) {
   EXPECT_FALSE(parse({"--max-queue", "x"}).config);
   EXPECT_FALSE(parse({"--log-level", "loud"}).config);
   EXPECT_FALSE(parse({"--frobnicate"}).config);
+  EXPECT_FALSE(parse({"--worker-nice", "20"}).config);
+  EXPECT_FALSE(parse({"--worker-nice", "-1"}).config);
+  EXPECT_FALSE(parse({"--worker-nice", "2.5"}).config);
+  EXPECT_EQ(parse({"--worker-nice", "0"}).config->worker_nice, 0);
+  EXPECT_EQ(parse({"--worker-nice=19"}).config->worker_nice, 19);
   EXPECT_TRUE(parse({"--help"}).help);
 }
 

@@ -1,5 +1,6 @@
 // The default executor: a fixed pool of worker threads in this process, each running one
-// simulation at a time with --threads-per-job engine threads.
+// simulation at a time with --threads-per-job engine threads, --worker-nice levels below the
+// HTTP threads.
 #pragma once
 
 #include <atomic>
@@ -17,7 +18,8 @@ namespace shearcell::server {
 
 class LocalExecutor : public Executor {
  public:
-  LocalExecutor(int workers, int threads_per_job, std::size_t max_queue, JobListener& listener);
+  LocalExecutor(int workers, int threads_per_job, int worker_nice, std::size_t max_queue,
+                JobListener& listener);
   ~LocalExecutor() override;
 
   void start() override;
@@ -35,6 +37,7 @@ class LocalExecutor : public Executor {
 
   const int workers_;
   const int threads_per_job_;
+  const int worker_nice_;  ///< nice increment of the worker threads
   JobListener& listener_;
   JobQueue queue_;
   mutable std::mutex mutex_;

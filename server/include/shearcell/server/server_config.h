@@ -15,6 +15,7 @@ struct ServerConfig {
   std::string data_dir = "./data";
   int workers = 1;          ///< simulations running at once
   int threads_per_job = 1;  ///< engine threads of each simulation
+  int worker_nice = 10;     ///< nice levels the simulation threads run below the HTTP threads
   bool allow_oversubscribe = false;
   std::string token_file;      ///< "" = no authentication
   std::string token;           ///< read from token_file at start
