@@ -236,7 +236,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     }
   });
   auto& part = tally.disc_virial;
-  if constexpr (Mode != PassMode::forces) part.assign(4 * n, 0.0);
+  if constexpr (Mode != PassMode::forces) part.resize(4 * n);  // every entry is written below
   team.run([&](int t) {
     const auto [begin, end] = slice(n, t, parts);
     for (std::size_t i = begin; i < end; ++i) {

@@ -21,23 +21,38 @@ double streaming_velocity(const CellState& cell, BoundaryType boundary, double y
 double coordination_without_rattlers(const DiscState& discs,
                                      const std::vector<ContactForce>& contacts) {
   const std::size_t n = discs.size();
-  std::vector<std::uint8_t> removed(n, 0);
-  std::vector<int> degree(n, 0);
+  // Contacts of each disc (CSR), so that removing a rattler visits only its own contacts.
+  std::vector<std::size_t> start(n + 1, 0);
   for (const auto& c : contacts) {
-    ++degree[static_cast<std::size_t>(c.i)];
-    ++degree[static_cast<std::size_t>(c.j)];
+    ++start[static_cast<std::size_t>(c.i) + 1];
+    ++start[static_cast<std::size_t>(c.j) + 1];
   }
-  bool changed = true;
-  while (changed) {
-    changed = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (removed[i] || discs.kind[i] != DiscKind::free || degree[i] >= 2) continue;
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1), partner(start[n]);
+  for (const auto& c : contacts) {
+    const auto a = static_cast<std::size_t>(c.i), b = static_cast<std::size_t>(c.j);
+    partner[fill[a]++] = b;
+    partner[fill[b]++] = a;
+  }
+  std::vector<int> degree(n);
+  std::vector<std::uint8_t> removed(n, 0);
+  std::vector<std::size_t> pending;  // free discs with fewer than 2 contacts
+  for (std::size_t i = 0; i < n; ++i) {
+    degree[i] = static_cast<int>(start[i + 1] - start[i]);
+    if (discs.kind[i] == DiscKind::free && degree[i] < 2) {
       removed[i] = 1;
-      changed = true;
-      for (const auto& c : contacts) {  // rattlers are few: a rescan per removal is cheap
-        const auto a = static_cast<std::size_t>(c.i), b = static_cast<std::size_t>(c.j);
-        if (a == i && !removed[b]) --degree[b];
-        if (b == i && !removed[a]) --degree[a];
+      pending.push_back(i);
+    }
+  }
+  while (!pending.empty()) {
+    const std::size_t i = pending.back();
+    pending.pop_back();
+    for (std::size_t s = start[i]; s < start[i + 1]; ++s) {
+      const std::size_t j = partner[s];
+      if (removed[j]) continue;
+      if (--degree[j] < 2 && discs.kind[j] == DiscKind::free) {
+        removed[j] = 1;
+        pending.push_back(j);
       }
     }
   }
