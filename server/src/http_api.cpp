@@ -11,9 +11,9 @@
 #include <thread>
 #include <vector>
 
+#include "shearcell/analysis/run_analysis.h"
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/id_generator.h"
-#include "shearcell/server/live_analysis.h"
 
 #ifndef SHEARCELL_VERSION_STRING
 #define SHEARCELL_VERSION_STRING "unknown"
@@ -545,7 +545,7 @@ void HttpApi::install(httplib::Server& server) {
     auto job = jobs_.find(req.matches[1]);
     if (!job) return JobManager::not_found(req.matches[1]).send(res);
     nlohmann::json summary;
-    std::shared_ptr<LiveAnalysis> live;
+    std::shared_ptr<analysis::RunAnalysis> live;
     JobState state;
     {
       std::lock_guard lock(job->mutex);
@@ -555,7 +555,7 @@ void HttpApi::install(httplib::Server& server) {
     }
     bool partial = false;
     if (summary.is_null() && live && live->sheared_strain() > 0) {
-      summary = live->summary();
+      summary = analysis::to_json(live->finish());
       partial = true;
     }
     if (summary.is_null())

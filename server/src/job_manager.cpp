@@ -9,7 +9,6 @@
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/id_generator.h"
 #include "shearcell/server/job_runner.h"
-#include "shearcell/server/live_analysis.h"
 
 namespace shearcell::server {
 namespace {
@@ -465,10 +464,8 @@ void JobManager::recover() {
     JobSpec spec = spec_for(*job);
     spec.resume = true;
     for (const auto& e : job->events.after(0)) {
-      if (e.type != "observables") continue;
-      spec.logged_records.push_back(JobRunner::record_from_json(e.data));
+      if (e.type == "observables") ++spec.logged_observables;
     }
-    spec.logged_observables = static_cast<std::int64_t>(spec.logged_records.size());
     {
       std::lock_guard lock(job->mutex);
       ++job->resumes;
@@ -509,7 +506,8 @@ std::optional<Failure> JobManager::admit(const std::string& id) {
   return f;
 }
 
-void JobManager::on_started(const std::string& id, std::shared_ptr<LiveAnalysis> analysis) {
+void JobManager::on_started(const std::string& id,
+                            std::shared_ptr<analysis::RunAnalysis> analysis) {
   auto job = find(id);
   if (!job) return;
   std::lock_guard lock(job->mutex);

@@ -4,26 +4,22 @@
 #include <memory>
 #include <sstream>
 
+#include "shearcell/analysis/run_analysis.h"
 #include "shearcell/io/checkpoint_file.h"
 #include "shearcell/io/run_recorder.h"
 #include "shearcell/io/trajectory_writer.h"
 #include "shearcell/json/scene_codec.h"
-#include "shearcell/server/live_analysis.h"
 
 namespace shearcell::server {
 namespace {
 
-// The engine reports to this observer; it records first (files), then tells the service.
+// The engine reports to this observer; it records first (files and the analysis, both
+// through the recorder), then tells the service.
 class ForwardingObserver : public RunObserver {
  public:
-  ForwardingObserver(const std::string& id, io::RunRecorder& recorder, LiveAnalysis& analysis,
-                     JobListener& listener, CancelToken& cancel, std::int64_t skip)
-      : id_(id),
-        recorder_(recorder),
-        analysis_(analysis),
-        listener_(listener),
-        cancel_(cancel),
-        skip_(skip) {}
+  ForwardingObserver(const std::string& id, io::RunRecorder& recorder, JobListener& listener,
+                     CancelToken& cancel, std::int64_t skip)
+      : id_(id), recorder_(recorder), listener_(listener), cancel_(cancel), skip_(skip) {}
 
   void on_start(const RunInfo& info) override {
     recorder_.on_start(info);
@@ -39,8 +35,6 @@ class ForwardingObserver : public RunObserver {
   }
   void on_observables(const ObservableRecord& r) override {
     recorder_.on_observables(r);
-    analysis_.add_record(r);
-    last_ = r;
     nlohmann::json doc = json::to_json(r);
     if (!json::all_finite(doc)) {
       // Never write bare non-finite numbers: the run has failed (service.md).
@@ -54,14 +48,10 @@ class ForwardingObserver : public RunObserver {
     }
     listener_.on_observables(id_, doc);
   }
-  void on_frame(const Frame& f) override {
-    recorder_.on_frame(f);
-    analysis_.add_frame(f, last_);
-  }
+  void on_frame(const Frame& f) override { recorder_.on_frame(f); }
   void on_checkpoint(const Snapshot& s) override { recorder_.on_checkpoint(s); }
   void on_contact_forces(const ObservableRecord& r, const std::vector<ContactForce>& f) override {
     recorder_.on_contact_forces(r, f);
-    analysis_.add_contact_forces(r, f);
   }
 
   std::optional<std::int64_t> nonfinite_step() const { return nonfinite_step_; }
@@ -69,11 +59,9 @@ class ForwardingObserver : public RunObserver {
  private:
   const std::string& id_;
   io::RunRecorder& recorder_;
-  LiveAnalysis& analysis_;
   JobListener& listener_;
   CancelToken& cancel_;
   std::int64_t skip_;
-  ObservableRecord last_;
   std::optional<std::int64_t> nonfinite_step_;
 };
 
@@ -87,33 +75,15 @@ Failure make_failure(std::string kind, std::string message, std::string hint = {
 
 }  // namespace
 
-ObservableRecord JobRunner::record_from_json(const nlohmann::json& d) {
-  ObservableRecord r;
-  r.step = d.value("step", std::int64_t{0});
-  r.time = d.value("time", 0.0);
-  r.stage = d.value("stage", "");
-  r.stage_index = d.value("stage_index", 0);
-  r.interval_mean = d.value("kind", "instantaneous") == "interval_mean";
-  r.for_each_scalar([&](const char* name, double& v) {
-    if (d.contains(name) && d[name].is_number()) v = d[name].get<double>();
-  });
-  r.for_each_tensor([&](const char* name, Mat2& m) {
-    if (!d.contains(name) || !d[name].is_array() || d[name].size() != 2) return;
-    for (std::size_t i = 0; i < 2; ++i)
-      for (std::size_t j = 0; j < 2; ++j)
-        if (d[name][i].is_array() && d[name][i].size() == 2 && d[name][i][j].is_number())
-          m[i][j] = d[name][i][j].get<double>();
-  });
-  return r;
-}
-
 RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToken& cancel,
                           const std::atomic<bool>& interrupting, int threads) {
   RunOutcome out;
   namespace fs = std::filesystem;
   const std::string trajectory = (fs::path(spec.job_dir) / "trajectory.h5").string();
   const std::string checkpoint = (fs::path(spec.job_dir) / "checkpoint.h5").string();
-  auto analysis = std::make_shared<LiveAnalysis>();
+  // Shared with the HTTP threads (GET .../analysis while the job runs); RunAnalysis
+  // serialises its calls itself.
+  auto live = std::make_shared<analysis::RunAnalysis>();
   try {
     EngineOptions options;
     options.threads = threads;
@@ -142,9 +112,8 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
       rec.resume_from = snap.cursor;
       const std::int64_t kept = snap.cursor.observables_written;
       skip = std::max<std::int64_t>(0, spec.logged_observables - kept);
-      const auto feed = std::min<std::size_t>(
-          spec.logged_records.size(), static_cast<std::size_t>(std::max<std::int64_t>(kept, 0)));
-      for (std::size_t i = 0; i < feed; ++i) analysis->add_record(spec.logged_records[i]);
+      // The analysis is rebuilt by the recorder's on_start: records and frames from the
+      // trajectory, contact-force histograms from this checkpoint.
       listener.on_log(spec.id, "resumed from checkpoint at step " +
                                    std::to_string(snap.cursor.step) + " (" + std::to_string(kept) +
                                    " observable records kept)");
@@ -170,9 +139,9 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
       out.failure = *sim->setup_failure();
       return out;
     }
-    listener.on_started(spec.id, analysis);
-    io::RunRecorder recorder(spec.scene, rec, nullptr, nullptr);
-    ForwardingObserver observer(spec.id, recorder, *analysis, listener, cancel, skip);
+    listener.on_started(spec.id, live);
+    io::RunRecorder recorder(spec.scene, rec, nullptr, live.get());
+    ForwardingObserver observer(spec.id, recorder, listener, cancel, skip);
     RunResult result = sim->run(observer, cancel);
     recorder.finish();
     out.cursor = result.cursor;
@@ -189,7 +158,10 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
       case RunStatus::succeeded:
         out.kind = RunOutcome::Kind::succeeded;
         // The final state, so that particles.from_job can start from this job.
-        io::write_checkpoint(checkpoint, sim->snapshot(), spec.scene_json);
+        {
+          const analysis::ContactForceState forces = live->contact_force_state();
+          io::write_checkpoint(checkpoint, sim->snapshot(), spec.scene_json, &forces);
+        }
         break;
       case RunStatus::failed:
         out.kind = RunOutcome::Kind::failed;
@@ -208,7 +180,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
   if (out.kind == RunOutcome::Kind::succeeded || out.kind == RunOutcome::Kind::cancelled ||
       out.kind == RunOutcome::Kind::failed) {
     try {
-      if (analysis->sheared_strain() > 0) out.summary = analysis->summary();
+      if (live->sheared_strain() > 0) out.summary = analysis::to_json(live->finish());
     } catch (const std::exception& e) {
       listener.on_log(spec.id, std::string("analysis failed: ") + e.what());
     }

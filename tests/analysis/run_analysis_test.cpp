@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -301,6 +303,141 @@ TEST(StrainChunks, CoarsensPairwiseAndKeepsEverything) {
   EXPECT_EQ(c.items_per_chunk(), 4);
   // Chunks start at strains 0, 0.4, 0.8: from 0.35 on, the two last are merged.
   EXPECT_EQ(c.merged_from(0.35, Sum{}).v, 6);
+}
+
+/// A flat shear run (critical state from the start) with the paper's force distributions:
+/// records and their contacts, the rolling torques zero at every fifth output step.
+struct ForcedRun {
+  std::vector<ObservableRecord> records;
+  std::vector<std::vector<ContactForce>> contacts;
+};
+
+ForcedRun forced_run(int count, std::uint64_t seed) {
+  SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                       [](double) { return 0.3; }, 0.002, 0.3};
+  ForcedRun run;
+  run.records = synthetic_records(flat, count, 1.0, seed);
+  const ModelDistribution model = ModelDistribution::with_unit_mean(-0.16);
+  std::mt19937_64 rng(seed + 100);
+  for (std::size_t k = 0; k < run.records.size(); ++k) {
+    std::vector<ContactForce> c(300);
+    for (auto& f : c) {
+      f.normal_force = 2.0 * model.sample(rng);
+      f.tangential_force = (rng() % 2 ? 1.0 : -1.0) * 0.3 * model.sample(rng);
+      f.rolling_torque = k % 5 == 0 ? 0.0 : 0.1 * model.sample(rng);
+    }
+    run.contacts.push_back(std::move(c));
+  }
+  return run;
+}
+
+/// Feeds records [begin, end) and, when `forces`, their contacts.
+void feed(RunAnalysis& a, const ForcedRun& run, std::size_t begin, std::size_t end, bool forces) {
+  for (std::size_t k = begin; k < end; ++k) {
+    a.add_record(run.records[k]);
+    if (forces) a.add_contact_forces(run.records[k], run.contacts[k]);
+  }
+}
+
+TEST(RunAnalysis, ContactForceStateRoundTripIsExact) {
+  AnalysisOptions o;
+  o.max_chunks = 8;  // 300 output steps: coarsened five times
+  const ForcedRun run = forced_run(300, 11);
+  RunAnalysis a(o);
+  a.add_record(compress_record());
+  feed(a, run, 0, run.records.size(), true);
+  const ContactForceState st = a.contact_force_state();
+  EXPECT_EQ(st.items_per_chunk, 64);
+  EXPECT_LE(st.chunk_count(), 8u);
+  EXPECT_EQ(st.counts.size(), st.chunk_count() * ContactForceState::kKinds * ForceHistogram::kBins);
+
+  RunAnalysis b(o);  // records only, then the saved forces
+  b.add_record(compress_record());
+  feed(b, run, 0, run.records.size(), false);
+  EXPECT_NE(to_json(b.finish()), to_json(a.finish())) << "the forces must matter";
+  b.restore_contact_force_state(st);
+  EXPECT_EQ(b.contact_force_state(), st);
+  const AnalysisSummary sa = a.finish(), sb = b.finish();
+  ASSERT_TRUE(sa.window.reached) << sa.window.reason;
+  EXPECT_GT(sa.normal_force.samples, 0);
+  EXPECT_TRUE(std::isfinite(sa.normal_force.alpha) && std::isfinite(sa.rolling_torque.beta));
+  EXPECT_EQ(to_json(sb), to_json(sa));  // every count, density and fit, exactly
+}
+
+TEST(RunAnalysis, RestoredForcesContinueAsTheUninterruptedRun) {
+  // A run checkpointed after 137 of 300 output steps, then resumed in a new analysis: the
+  // records are fed again (from the trajectory), the forces restored, and the rest fed.
+  AnalysisOptions o;
+  o.max_chunks = 8;
+  const ForcedRun run = forced_run(300, 12);
+  const std::size_t cut = 137;
+  RunAnalysis whole(o), before(o), resumed(o), unrestored(o);
+  feed(whole, run, 0, run.records.size(), true);
+  feed(before, run, 0, cut, true);
+  const ContactForceState saved = before.contact_force_state();
+  EXPECT_GT(saved.items_per_chunk, 1);  // coarsened before the cut too
+  feed(resumed, run, 0, cut, false);
+  resumed.restore_contact_force_state(saved);
+  feed(resumed, run, cut, run.records.size(), true);
+  EXPECT_EQ(resumed.contact_force_state(), whole.contact_force_state());
+  EXPECT_EQ(to_json(resumed.finish()), to_json(whole.finish()));
+  // Without the restore the distributions are those of the part after the cut only.
+  feed(unrestored, run, 0, cut, false);
+  feed(unrestored, run, cut, run.records.size(), true);
+  EXPECT_NE(to_json(unrestored.finish())["distributions"],
+            to_json(whole.finish())["distributions"]);
+}
+
+TEST(RunAnalysis, RestoreRejectsAnInconsistentStateAndKeepsItsOwn) {
+  const ForcedRun run = forced_run(40, 13);
+  RunAnalysis a;
+  feed(a, run, 0, run.records.size(), true);
+  const ContactForceState good = a.contact_force_state();
+  const nlohmann::json before = to_json(a.finish());
+  ContactForceState bad = good;
+  bad.counts.pop_back();
+  EXPECT_THROW(a.restore_contact_force_state(bad), std::invalid_argument);
+  bad = good;
+  bad.items[1] = 5;  // more than items_per_chunk (1: not coarsened)
+  EXPECT_THROW(a.restore_contact_force_state(bad), std::invalid_argument);
+  bad = good;
+  bad.totals[0] = 0;  // fewer samples than binned
+  EXPECT_THROW(a.restore_contact_force_state(bad), std::invalid_argument);
+  bad = good;
+  std::swap(bad.strain_begin[0], bad.strain_begin[3]);
+  EXPECT_THROW(a.restore_contact_force_state(bad), std::invalid_argument);
+  EXPECT_EQ(a.contact_force_state(), good);
+  EXPECT_EQ(to_json(a.finish()), before);
+  // An empty state (a checkpoint before any shear output) empties the accumulator.
+  a.restore_contact_force_state(ContactForceState{});
+  EXPECT_EQ(a.finish().normal_force.samples, 0);
+}
+
+TEST(StrainChunks, RestoreIntoASmallerCapacityCoarsens) {
+  struct Sum {
+    int v = 0;
+    void merge(const Sum& o) { v += o.v; }
+  };
+  StrainChunks<Sum> big(16);
+  for (int k = 0; k < 12; ++k) big.add(0.1 * k, Sum{1});
+  StrainChunks<Sum> small(4);
+  small.restore(big.items_per_chunk(), big.chunks());
+  EXPECT_EQ(small.size(), 3u);
+  EXPECT_EQ(small.items_per_chunk(), 4);
+  EXPECT_EQ(small.merged_from(-1.0, Sum{}).v, 12);
+  StrainChunks<Sum> same(16);
+  same.restore(big.items_per_chunk(), big.chunks());
+  for (int k = 12; k < 40; ++k) {
+    big.add(0.1 * k, Sum{1});
+    same.add(0.1 * k, Sum{1});
+  }
+  ASSERT_EQ(same.size(), big.size());
+  EXPECT_EQ(same.items_per_chunk(), big.items_per_chunk());
+  for (std::size_t k = 0; k < big.size(); ++k) {
+    EXPECT_EQ(same.chunks()[k].strain_begin, big.chunks()[k].strain_begin);
+    EXPECT_EQ(same.chunks()[k].items, big.chunks()[k].items);
+    EXPECT_EQ(same.chunks()[k].data.v, big.chunks()[k].data.v);
+  }
 }
 
 TEST(RunAnalysis, FinishWhileFeedingFromAnotherThread) {

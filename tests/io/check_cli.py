@@ -1,6 +1,7 @@
 """End-to-end checks of the `shearcell` program: exit codes, validation pointers, info,
 restart bit-identity (stop mid-shear + --resume equals an uninterrupted run, dataset by
-dataset and checkpoint field by field), SIGINT, packings from files.
+dataset, checkpoint field by field, and the summary's whole analysis, force distributions
+included), resuming a checkpoint without the analysis group, SIGINT, packings from files.
 Usage: check_cli.py SHEARCELL SCENE_DIR WORK_DIR [case]"""
 import json
 import os
@@ -52,6 +53,31 @@ def same(a, b):
             return a.shape == b.shape and a.tobytes() == b.tobytes()  # bit for bit
         return a.shape == b.shape and np.array_equal(a, b)
     return a == b
+
+
+def json_differences(a, b, path="", rel=1e-12):
+    """Where two JSON documents differ: integers, strings and the structure exactly,
+    floats within `rel` relative."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if sorted(a) != sorted(b):
+            return [f"{path}: keys {sorted(set(a) ^ set(b))}"]
+        return [d for k in a for d in json_differences(a[k], b[k], f"{path}/{k}", rel)]
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{path}: length {len(a)} != {len(b)}"]
+        return [d for k, (x, y) in enumerate(zip(a, b))
+                for d in json_differences(x, y, f"{path}/{k}", rel)]
+    if isinstance(a, float) or isinstance(b, float):
+        if (isinstance(a, (int, float)) and isinstance(b, (int, float))
+                and not isinstance(a, bool) and not isinstance(b, bool)
+                and abs(a - b) <= rel * max(abs(a), abs(b))):
+            return []
+        return [f"{path}: {a!r} != {b!r}"]
+    return [] if a == b and type(a) is type(b) else [f"{path}: {a!r} != {b!r}"]
+
+
+def distribution_samples(analysis):
+    return {k: (d["samples"], d["records"]) for k, d in analysis["distributions"].items()}
 
 
 def compare_files(a, b, what, skip=()):
@@ -115,21 +141,54 @@ def case_restart():
         a = run("run", SCENE, "--out", out, "--stop-after-steps", str(stop))
         check(a.returncode == 130, f"stopped run exits 130 (got {a.returncode})")
         check("--resume" in a.stderr, "says how to resume")
-        check(json.loads(a.stdout)["status"] == "cancelled", "status cancelled")
+        stopped = json.loads(a.stdout)
+        check(stopped["status"] == "cancelled", "status cancelled")
+        with h5py.File(os.path.join(work, out + ".ckpt"), "r") as f:
+            check("analysis/contact_forces/counts" in f,
+                  f"checkpoint at {stop} carries the contact-force histograms")
+            chunks = int(f["analysis/contact_forces/items"][()].sum()) \
+                if "analysis/contact_forces/items" in f else -1
+        if stop == 48000:
+            # Mid-shear: force histograms on both sides of the checkpoint, so that the
+            # comparison below needs the restored ones.
+            before = stopped["analysis"]["distributions"]["normal_force"]["records"]
+            after = summary["analysis"]["distributions"]["normal_force"]["records"]
+            check(0 < before < after, f"shear output steps before the stop ({before}) and after"
+                  f" it ({after})")
+            check(chunks == before, f"checkpoint holds the {before} output steps ({chunks})")
         b = run("run", SCENE, "--resume", out)
         check(b.returncode == 0, f"resumed run exits 0: {b.stderr[-400:]}")
         resumed = json.loads(b.stdout)
         check(resumed["state_hash"] == summary["state_hash"],
               f"state hash after resume at {stop} equals the uninterrupted run's")
-        # The analysis is re-fed from the trajectory (records, frames); contact-force
-        # distributions only cover the resumed part (documented), the rest must agree.
-        for key in ("critical_state", "averages", "velocity_profile", "peak_q_over_p"):
-            check(resumed["analysis"].get(key) == summary["analysis"].get(key),
-                  f"analysis {key} after resume at {stop}")
+        # The analysis is re-fed from the trajectory (records, frames) and its contact-force
+        # histograms restored from the checkpoint: all of it equals the uninterrupted run's.
+        diffs = json_differences(summary["analysis"], resumed["analysis"])
+        check(not diffs, f"analysis after resume at {stop} equals the uninterrupted run's:"
+              f" {diffs[:6]}")
         compare_files(os.path.join(work, "full.h5"), os.path.join(work, out),
                       f"trajectory resumed at {stop}")
         compare_files(os.path.join(work, "full.h5.ckpt"), os.path.join(work, out + ".ckpt"),
                       f"final checkpoint resumed at {stop}")
+    # A checkpoint without the analysis group (written before it existed) still resumes;
+    # then the force distributions cover the part after it only.
+    a = run("run", SCENE, "--out", "old.h5", "--stop-after-steps", "48000")
+    check(a.returncode == 130, "stopped run for the old-checkpoint resume")
+    stopped = json.loads(a.stdout)
+    with h5py.File(os.path.join(work, "old.h5.ckpt"), "a") as f:
+        del f["analysis"]
+    b = run("run", SCENE, "--resume", "old.h5")
+    check(b.returncode == 0, f"resume of a checkpoint without analysis exits 0: {b.stderr[-400:]}")
+    if b.returncode == 0:
+        old = json.loads(b.stdout)
+        check(old["state_hash"] == summary["state_hash"], "old checkpoint: same state hash")
+        for key in ("critical_state", "averages", "velocity_profile", "peak_q_over_p"):
+            check(old["analysis"].get(key) == summary["analysis"].get(key),
+                  f"old checkpoint: analysis {key}")
+        full_n, stop_n = (distribution_samples(x["analysis"]) for x in (summary, stopped))
+        check(distribution_samples(old["analysis"]) ==
+              {k: (full_n[k][0] - stop_n[k][0], full_n[k][1] - stop_n[k][1]) for k in full_n},
+              "old checkpoint: distributions cover the part after it")
     r = run("info", "full.h5")
     check(r.returncode == 0 and "io-restart-small" in r.stdout, "info of a trajectory")
     r = run("info", "full.h5.ckpt")

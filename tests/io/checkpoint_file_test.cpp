@@ -128,6 +128,45 @@ TEST(Checkpoint, AFailedWriteLeavesThePreviousIntact) {
   expect_identical(first, read_checkpoint(path));
 }
 
+TEST(Checkpoint, ContactForceStateRoundTripsExactlyAndIsOptional) {
+  TempDir dir;
+  const std::string path = dir.file("forces.ckpt");
+  const Snapshot s = make_snapshot(4, 2);
+  write_checkpoint(path, s, "{}");
+  EXPECT_FALSE(read_checkpoint_contact_forces(path)) << "none written: none read";
+
+  analysis::ContactForceState st;
+  st.items_per_chunk = 4;
+  const std::size_t n = 3, kinds = analysis::ContactForceState::kKinds;
+  for (std::size_t k = 0; k < n; ++k) {
+    st.strain_begin.push_back(awkward(k, 1));
+    st.strain_end.push_back(awkward(k, 2));
+    st.items.push_back(static_cast<std::int64_t>(k + 1));
+  }
+  for (std::size_t k = 0; k < n * kinds * analysis::ContactForceState::kBins; ++k)
+    st.counts.push_back(static_cast<std::int64_t>(k * 7919 % 1000003) + (std::int64_t{1} << 40));
+  for (std::size_t k = 0; k < n * kinds; ++k) {
+    st.totals.push_back(std::int64_t{1} << 50);
+    st.records.push_back(static_cast<std::int64_t>(k));
+    st.zero_records.push_back(static_cast<std::int64_t>(n * kinds - k));
+  }
+  write_checkpoint(path, s, "{}", &st);
+  const auto back = read_checkpoint_contact_forces(path);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->items_per_chunk, st.items_per_chunk);
+  EXPECT_TRUE(same_bits(back->strain_begin, st.strain_begin));
+  EXPECT_TRUE(same_bits(back->strain_end, st.strain_end));
+  EXPECT_EQ(*back, st);
+  expect_identical(s, read_checkpoint(path));  // the snapshot is untouched by it
+
+  // No chunks yet (a checkpoint before the first shear output) is a state too.
+  const analysis::ContactForceState none;
+  write_checkpoint(path, s, "{}", &none);
+  const auto empty = read_checkpoint_contact_forces(path);
+  ASSERT_TRUE(empty);
+  EXPECT_EQ(*empty, analysis::ContactForceState{});
+}
+
 TEST(Checkpoint, ATrajectoryIsNotACheckpoint) {
   TempDir dir;
   const std::string path = dir.file("t.h5");
@@ -149,6 +188,7 @@ TEST(Checkpoint, DescribeSaysWhatItHolds) {
   EXPECT_NE(text.find("shearcell checkpoint"), std::string::npos) << text;
   EXPECT_NE(text.find("described"), std::string::npos) << text;
   EXPECT_NE(text.find("springs:      12"), std::string::npos) << text;
+  EXPECT_NE(text.find("no contact-force histograms"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // The store across restarts: a graceful stop (SIGTERM path) interrupts running jobs with
-// a checkpoint and they resume, without logging recomputed observables twice; queued
-// jobs queue again; cancelling becomes cancelled; finished jobs stay.
+// a checkpoint and they resume, without logging recomputed observables twice, and with
+// the analysis of the uninterrupted run; queued jobs queue again; cancelling becomes
+// cancelled; finished jobs stay.
 #include "service_fixture.h"
+#include "shearcell/io/checkpoint_file.h"
 
 namespace shearcell::server::test {
 namespace {
@@ -70,6 +72,61 @@ TEST_F(Durability, StopInterruptsAndRestartResumes) {
   std::vector<std::int64_t> ref_steps;
   for (const auto& item : ref["items"]) ref_steps.push_back(item["data"]["step"]);
   EXPECT_EQ(steps, ref_steps);
+}
+
+TEST_F(Durability, ResumedJobHasTheAnalysisOfTheUninterruptedRun) {
+  // Frames and force histograms all along the shear, and a critical state that starts
+  // early: the analysis of the whole run covers what came before the interruption.
+  json scene = load_scene();
+  scene["protocol"][1]["strain"] = 3.0;
+  scene["output"]["observables_every"] = {{"strain", 0.01}};
+  scene["output"]["frames_every"] = {{"strain", 0.05}};
+  scene["output"]["checkpoint_every"] = {{"strain", 0.02}};
+  start();
+  const std::string running = submit(scene);
+  for (int i = 0; i < 600; ++i) {
+    const json j = get_json("/v1/jobs/" + running);
+    if (j["progress"].is_object() && j["progress"].value("stage", "") == "shear" &&
+        j["progress"].value("strain", 0.0) > 0.3)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  service->stop();
+  const std::string checkpoint = data_dir + "/jobs/" + running + "/checkpoint.h5";
+  ASSERT_EQ(read_json_file(data_dir + "/jobs/" + running + "/status.json")["state"], "running")
+      << "the job ended before the stop: make its shear longer";
+  // Interrupted mid-shear: frames and force histograms on both sides of the checkpoint.
+  const RunCursor at = io::read_checkpoint(checkpoint).cursor;
+  const auto forces = io::read_checkpoint_contact_forces(checkpoint);
+  EXPECT_TRUE(forces) << "the service's checkpoints carry the analysis's force histograms";
+  std::int64_t steps_before = 0;
+  if (forces)
+    for (std::int64_t n : forces->items) steps_before += n;
+  EXPECT_GT(steps_before, 0);
+  EXPECT_GT(at.frames_written, 2);
+
+  restart();
+  const json resumed = wait_for(running, {"succeeded", "failed"}, 120);
+  ASSERT_EQ(resumed["state"], "succeeded") << resumed["error"].dump();
+  EXPECT_EQ(resumed["resumes"], 1);
+  const std::string reference = submit(scene);
+  ASSERT_EQ(wait_for(reference, {"succeeded", "failed"}, 120)["state"], "succeeded");
+
+  json a = get_json("/v1/jobs/" + running + "/analysis");
+  json b = get_json("/v1/jobs/" + reference + "/analysis");
+  ASSERT_TRUE(a.is_object() && b.is_object());
+  EXPECT_GT(b["distributions"]["normal_force"]["records"].get<std::int64_t>(), steps_before);
+  EXPECT_GT(b["velocity_profile"]["frames"].get<std::int64_t>(), at.frames_written);
+  // Exactly equal (the engine is deterministic and the state restored bit for bit).
+  EXPECT_EQ(a["distributions"], b["distributions"]);
+  EXPECT_EQ(a["velocity_profile"], b["velocity_profile"]);
+  a.erase("job_id");
+  b.erase("job_id");
+  EXPECT_EQ(a, b);
+  // The job summary (GET /v1/jobs/{id}) holds the same analysis.
+  const json ja = get_json("/v1/jobs/" + running), jb = get_json("/v1/jobs/" + reference);
+  ASSERT_TRUE(ja.contains("summary") && jb.contains("summary")) << ja.dump().substr(0, 300);
+  EXPECT_EQ(ja["summary"], jb["summary"]);
 }
 
 TEST_F(Durability, CancellingBecomesCancelledAndFilesAreAtomic) {

@@ -1,6 +1,7 @@
 #include "shearcell/analysis/force_histogram.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace shearcell::analysis {
 namespace {
@@ -42,6 +43,24 @@ void ForceHistogram::merge(const ForceHistogram& other) {
   total_ += other.total_;
   records_ += other.records_;
   zero_records_ += other.zero_records_;
+}
+
+ForceHistogram ForceHistogram::from_counts(std::span<const std::int64_t, kBins> counts,
+                                           std::int64_t total, std::int64_t records,
+                                           std::int64_t zero_records) {
+  ForceHistogram h;
+  std::int64_t binned = 0;
+  for (std::size_t k = 0; k < kBins; ++k) {
+    if (counts[k] < 0) throw std::invalid_argument("negative force histogram count");
+    h.counts_[k] = counts[k];
+    binned += counts[k];
+  }
+  if (total < binned || records < 0 || zero_records < 0)
+    throw std::invalid_argument("force histogram totals inconsistent with its counts");
+  h.total_ = total;
+  h.records_ = records;
+  h.zero_records_ = zero_records;
+  return h;
 }
 
 double ForceHistogram::lower_edge(std::size_t bin) {

@@ -1,10 +1,13 @@
 #include "shearcell/analysis/run_analysis.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <mutex>
+#include <span>
+#include <stdexcept>
 
 #include "shearcell/analysis/force_histogram.h"
 #include "shearcell/analysis/linear_fit.h"
@@ -24,7 +27,11 @@ struct ForceSet {
     tangential.merge(o.tangential);
     rolling.merge(o.rolling);
   }
+  /// In ContactForceState's kind order.
+  std::array<ForceHistogram*, 3> kinds() { return {&normal, &tangential, &rolling}; }
+  std::array<const ForceHistogram*, 3> kinds() const { return {&normal, &tangential, &rolling}; }
 };
+static_assert(ContactForceState::kKinds == 3, "ForceSet holds three histograms");
 
 }  // namespace
 
@@ -128,6 +135,61 @@ void RunAnalysis::add_frame(const Frame& frame, const ObservableRecord& last_rec
 double RunAnalysis::sheared_strain() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->sheared();
+}
+
+ContactForceState RunAnalysis::contact_force_state() const {
+  constexpr std::size_t kinds = ContactForceState::kKinds, bins = ContactForceState::kBins;
+  std::lock_guard lock(impl_->mutex);
+  const auto& chunks = impl_->forces.chunks();
+  ContactForceState st;
+  st.items_per_chunk = impl_->forces.items_per_chunk();
+  const std::size_t n = chunks.size();
+  st.strain_begin.reserve(n);
+  st.strain_end.reserve(n);
+  st.items.reserve(n);
+  st.counts.reserve(n * kinds * bins);
+  for (auto* v : {&st.totals, &st.records, &st.zero_records}) v->reserve(n * kinds);
+  for (const auto& c : chunks) {
+    st.strain_begin.push_back(c.strain_begin);
+    st.strain_end.push_back(c.strain_end);
+    st.items.push_back(c.items);
+    for (const ForceHistogram* h : c.data.kinds()) {
+      for (std::size_t b = 0; b < bins; ++b) st.counts.push_back(h->count(b));
+      st.totals.push_back(h->total());
+      st.records.push_back(h->records());
+      st.zero_records.push_back(h->zero_records());
+    }
+  }
+  return st;
+}
+
+void RunAnalysis::restore_contact_force_state(const ContactForceState& st) {
+  constexpr std::size_t kinds = ContactForceState::kKinds, bins = ContactForceState::kBins;
+  const std::size_t n = st.items.size();
+  if (st.strain_begin.size() != n || st.strain_end.size() != n ||
+      st.counts.size() != n * kinds * bins || st.totals.size() != n * kinds ||
+      st.records.size() != n * kinds || st.zero_records.size() != n * kinds) {
+    throw std::invalid_argument("contact-force state: arrays of different chunk counts");
+  }
+  using Chunks = StrainChunks<ForceSet>;
+  std::vector<Chunks::Chunk> chunks;
+  chunks.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ForceSet set;
+    std::size_t j = 0;
+    for (ForceHistogram* h : set.kinds()) {
+      const std::size_t at = k * kinds + j++;
+      *h = ForceHistogram::from_counts(
+          std::span<const std::int64_t, bins>(st.counts.data() + at * bins, bins), st.totals[at],
+          st.records[at], st.zero_records[at]);
+    }
+    chunks.push_back(Chunks::Chunk{st.strain_begin[k], st.strain_end[k], st.items[k], set});
+  }
+  std::lock_guard lock(impl_->mutex);
+  // Restored into a copy first, so that a rejected state leaves the accumulator as it was.
+  Chunks restored(impl_->options.max_chunks);
+  restored.restore(st.items_per_chunk, std::move(chunks));
+  impl_->forces = std::move(restored);
 }
 
 void RunAnalysis::Impl::transient(AnalysisSummary& s, const CriticalStateWindow& w) const {

@@ -86,13 +86,39 @@ static_assert(sizeof(CellState) == std::size(kCellFields) * sizeof(double),
 static_assert(sizeof(RunCursor) == (std::size(kCursorInts) + std::size(kCursorDoubles) + 2) * 8,
               "RunCursor changed: update kCursorInts / kCursorDoubles (+2: the two int fields)");
 static_assert(sizeof(ContactSpring) == 32, "ContactSpring changed: update the springs group");
+static_assert(sizeof(analysis::ContactForceState) == 8 + 7 * sizeof(std::vector<double>),
+              "ContactForceState changed: update the analysis group (write/read_contact_forces)");
+
+// The optional /analysis/contact_forces group: the run analysis's force accumulator.
+constexpr const char* kAnalysisGroup = "analysis";
+constexpr const char* kForcesGroup = "contact_forces";
+
+void write_contact_forces(const H5Location& root, const analysis::ContactForceState& st,
+                          const H5ErrorContext& ctx) {
+  using analysis::ContactForceState;
+  H5Handle a = root.create_group(kAnalysisGroup);
+  H5Handle g = H5Location(a.get(), ctx).create_group(kForcesGroup);
+  H5Location f(g.get(), ctx);
+  const auto n = static_cast<hsize_t>(st.chunk_count());
+  const auto kinds = static_cast<hsize_t>(ContactForceState::kKinds);
+  f.set("items_per_chunk", st.items_per_chunk);
+  f.set("kinds", static_cast<std::int64_t>(ContactForceState::kKinds));
+  f.set("bins", static_cast<std::int64_t>(ContactForceState::kBins));
+  f.write("strain_begin", st.strain_begin);
+  f.write("strain_end", st.strain_end);
+  f.write("items", st.items);
+  f.write("counts", st.counts, {n, kinds, static_cast<hsize_t>(ContactForceState::kBins)});
+  f.write("total", st.totals, {n, kinds});
+  f.write("records", st.records, {n, kinds});
+  f.write("zero_records", st.zero_records, {n, kinds});
+}
 
 std::vector<std::uint8_t> bytes_of(const std::string& s) {
   return {s.begin(), s.end()};
 }
 
 void write_contents(H5File& file, const Snapshot& s, const std::string& scene_json,
-                    const H5ErrorContext& ctx) {
+                    const analysis::ContactForceState* forces, const H5ErrorContext& ctx) {
   H5Location root(file.id(), ctx);
   root.set("shearcell_file", kMarker);
   root.set("format_version", kFormatVersion);
@@ -151,6 +177,7 @@ void write_contents(H5File& file, const Snapshot& s, const std::string& scene_js
   }
   // Bytes rather than a string: the engine's random state must come back byte for byte.
   root.write("rng_state", bytes_of(s.rng_state));
+  if (forces) write_contact_forces(root, *forces, ctx);
 }
 
 }  // namespace
@@ -160,21 +187,24 @@ std::string checkpoint_temp_path(const std::string& path) {
 }
 
 void write_checkpoint(const std::string& path, const Snapshot& snapshot,
-                      const std::string& scene_json) {
+                      const std::string& scene_json,
+                      const analysis::ContactForceState* contact_forces) {
   H5ErrorContext ctx(path, "checkpoint");
   H5ErrorContext temp_ctx(checkpoint_temp_path(path), "checkpoint");
   H5File::check_creatable(ctx);  // name the checkpoint, not its temporary, in errors
   AtomicFileReplace replace(path, temp_ctx.path(), ctx);
   {
     H5File file = H5File::create(temp_ctx);
-    write_contents(file, snapshot, scene_json, temp_ctx);
+    write_contents(file, snapshot, scene_json, contact_forces, temp_ctx);
     file.close();
   }
   replace.commit();
 }
 
-Snapshot read_checkpoint(const std::string& path, std::string* scene_json) {
-  H5ErrorContext ctx(path, "checkpoint");
+namespace {
+
+// Opens a checkpoint and checks that it is one this build reads.
+H5File open_checkpoint(const H5ErrorContext& ctx) {
   H5File file = H5File::open(ctx, H5File::Access::read);
   H5Location root(file.id(), ctx);
   if (!root.has_attribute("shearcell_file") || root.get_string("shearcell_file") != kMarker) {
@@ -192,6 +222,15 @@ Snapshot read_checkpoint(const std::string& path, std::string* scene_json) {
                       std::to_string(kFormatVersion),
                   "use the shearcell version that wrote it");
   }
+  return file;
+}
+
+}  // namespace
+
+Snapshot read_checkpoint(const std::string& path, std::string* scene_json) {
+  H5ErrorContext ctx(path, "checkpoint");
+  H5File file = open_checkpoint(ctx);
+  H5Location root(file.id(), ctx);
   Snapshot s;
   if (scene_json) *scene_json = root.get_string("scene");
   s.dt = root.get_double("dt");
@@ -241,6 +280,45 @@ Snapshot read_checkpoint(const std::string& path, std::string* scene_json) {
   const auto rng = root.read<std::uint8_t>("rng_state");
   s.rng_state.assign(rng.begin(), rng.end());
   return s;
+}
+
+std::optional<analysis::ContactForceState> read_checkpoint_contact_forces(const std::string& path) {
+  using analysis::ContactForceState;
+  H5ErrorContext ctx(path, "checkpoint");
+  H5File file = open_checkpoint(ctx);
+  H5Location root(file.id(), ctx);
+  if (!root.has(kAnalysisGroup)) return std::nullopt;  // older checkpoint, or no analysis
+  H5Handle a = root.open_group(kAnalysisGroup);
+  H5Location analysis_group(a.get(), ctx);
+  if (!analysis_group.has(kForcesGroup)) return std::nullopt;
+  H5Handle g = analysis_group.open_group(kForcesGroup);
+  H5Location f(g.get(), ctx);
+  const std::int64_t kinds = f.get_int("kinds"), bins = f.get_int("bins");
+  if (kinds != static_cast<std::int64_t>(ContactForceState::kKinds) ||
+      bins != static_cast<std::int64_t>(ContactForceState::kBins)) {
+    ctx.fail_with("read its contact-force histograms",
+                  "they have " + std::to_string(kinds) + " kinds of " + std::to_string(bins) +
+                      " bins, this build uses " + std::to_string(ContactForceState::kKinds) +
+                      " of " + std::to_string(ContactForceState::kBins),
+                  "use the shearcell version that wrote it");
+  }
+  ContactForceState st;
+  st.items_per_chunk = f.get_int("items_per_chunk");
+  st.strain_begin = f.read<double>("strain_begin");
+  st.strain_end = f.read<double>("strain_end");
+  st.items = f.read<std::int64_t>("items");
+  st.counts = f.read<std::int64_t>("counts");
+  st.totals = f.read<std::int64_t>("total");
+  st.records = f.read<std::int64_t>("records");
+  st.zero_records = f.read<std::int64_t>("zero_records");
+  const std::size_t n = st.items.size(), per = ContactForceState::kKinds;
+  if (st.strain_begin.size() != n || st.strain_end.size() != n ||
+      st.counts.size() != n * per * ContactForceState::kBins || st.totals.size() != n * per ||
+      st.records.size() != n * per || st.zero_records.size() != n * per) {
+    ctx.fail_with("read its contact-force histograms", "their arrays differ in length",
+                  "the file is corrupt; use an earlier checkpoint");
+  }
+  return st;
 }
 
 }  // namespace shearcell::io

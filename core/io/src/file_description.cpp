@@ -84,6 +84,14 @@ std::string describe_checkpoint(const std::string& path) {
       << " of the stage)\n";
   out << "  output so far: " << s.cursor.frames_written << " frames, "
       << s.cursor.observables_written << " observable records\n";
+  if (const auto forces = read_checkpoint_contact_forces(path)) {
+    std::int64_t steps = 0;
+    for (std::int64_t n : forces->items) steps += n;
+    out << "  analysis:     contact-force histograms of " << steps << " output steps in "
+        << forces->chunk_count() << " chunks\n";
+  } else {
+    out << "  analysis:     no contact-force histograms (a resume restarts the distributions)\n";
+  }
   return out.str();
 }
 

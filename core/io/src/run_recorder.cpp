@@ -1,6 +1,7 @@
 #include "shearcell/io/run_recorder.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "shearcell/io/checkpoint_file.h"
 #include "shearcell/io/trajectory_writer.h"
@@ -38,13 +39,30 @@ struct RunRecorder::Impl {
   std::optional<ObservableRecord> last_record;
 
   void refeed_analysis(const std::string& path, const RunCursor& c);
+  void restore_contact_forces();
 };
+
+void RunRecorder::Impl::restore_contact_forces() {
+  const std::string& path = options.checkpoint_path;
+  if (path.empty()) return;
+  const std::optional<analysis::ContactForceState> forces = read_checkpoint_contact_forces(path);
+  if (!forces) return;  // an older checkpoint: the distributions restart (see below)
+  try {
+    analysis->restore_contact_force_state(*forces);
+  } catch (const std::invalid_argument& e) {
+    throw IoError("cannot restore the contact-force histograms of checkpoint " + path + ": " +
+                  e.what() + "; the file is corrupt, use an earlier checkpoint");
+  }
+}
 
 // Records and frames go back in the order the engine emitted them (at one step, the record
 // before the frame), so the analysis sees what it saw in the uninterrupted run. Contact
-// forces of steps before the checkpoint are not in the trajectory (only frames' are) and
-// are not replayed: the force distributions of a resumed run cover the part after it.
+// forces of steps before the checkpoint are not in the trajectory (only frames' are): their
+// accumulated histograms are restored from the checkpoint the run resumes from, which holds
+// them as they were at its cursor. A checkpoint written before they were stored has none;
+// then the force distributions of the resumed run cover only the part after it.
 void RunRecorder::Impl::refeed_analysis(const std::string& path, const RunCursor& c) {
+  restore_contact_forces();
   if (c.observables_written <= 0) return;
   const TrajectoryReader reader(path);
   std::vector<ObservableRecord> records = reader.observables(c.observables_written);
@@ -141,7 +159,11 @@ void RunRecorder::on_checkpoint(const Snapshot& snapshot) {
     m.writer->flush();
   }
   if (!m.options.checkpoint_path.empty()) {
-    write_checkpoint(m.options.checkpoint_path, snapshot, m.options.scene_json);
+    // With the analysis's force histograms, which no trajectory holds, for a resume.
+    const std::optional<analysis::ContactForceState> forces =
+        m.analysis ? std::optional(m.analysis->contact_force_state()) : std::nullopt;
+    write_checkpoint(m.options.checkpoint_path, snapshot, m.options.scene_json,
+                     forces ? &*forces : nullptr);
   }
   if (m.downstream) m.downstream->on_checkpoint(snapshot);
 }

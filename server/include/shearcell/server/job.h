@@ -14,9 +14,11 @@
 #include "shearcell/server/event_log.h"
 #include "shearcell/server/job_state.h"
 
-namespace shearcell::server {
+namespace shearcell::analysis {
+class RunAnalysis;
+}  // namespace shearcell::analysis
 
-class LiveAnalysis;
+namespace shearcell::server {
 
 class Job {
  public:
@@ -49,7 +51,8 @@ class Job {
   nlohmann::json summary;   ///< the analysis once finished, or null
   int resumes = 0;
   bool interrupted = false;  ///< stopped by a shutdown; resumes on the next start
-  std::shared_ptr<LiveAnalysis> analysis;
+  /// The running job's analysis (RunAnalysis locks itself); null when not running.
+  std::shared_ptr<analysis::RunAnalysis> analysis;
   std::chrono::steady_clock::time_point last_progress_event{};
 
   /// What status.json holds (caller holds mutex).

@@ -72,7 +72,7 @@ class JobManager : public JobListener {
 
   // JobListener (executor threads)
   std::optional<Failure> admit(const std::string& id) override;
-  void on_started(const std::string& id, std::shared_ptr<LiveAnalysis> analysis) override;
+  void on_started(const std::string& id, std::shared_ptr<analysis::RunAnalysis> analysis) override;
   void on_progress(const std::string& id, const nlohmann::json& progress) override;
   void on_observables(const std::string& id, const nlohmann::json& record) override;
   void on_log(const std::string& id, const std::string& line) override;

@@ -1,6 +1,7 @@
 // Runs one job on the calling (worker) thread: builds or resumes the Simulation, records
-// it through io::RunRecorder (trajectory, checkpoints), feeds the live analysis and
-// forwards progress and observables to the listener.
+// it through io::RunRecorder (trajectory, checkpoints, and the run's analysis, which the
+// recorder rebuilds on a resume exactly as for the CLI) and forwards progress and
+// observables to the listener.
 #pragma once
 
 #include <atomic>
@@ -15,8 +16,6 @@ class JobRunner {
   /// interrupting: set by a daemon shutdown, so a cancelled run reports interrupted.
   static RunOutcome run(const JobSpec& spec, JobListener& listener, CancelToken& cancel,
                         const std::atomic<bool>& interrupting, int threads);
-  /// An observables event's data back into a record (the analysis of a resumed run).
-  static ObservableRecord record_from_json(const nlohmann::json& data);
 };
 
 }  // namespace shearcell::server

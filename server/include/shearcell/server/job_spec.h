@@ -12,9 +12,11 @@
 #include "shearcell/scene.h"
 #include "shearcell/simulation.h"
 
-namespace shearcell::server {
+namespace shearcell::analysis {
+class RunAnalysis;
+}  // namespace shearcell::analysis
 
-class LiveAnalysis;
+namespace shearcell::server {
 
 struct JobSpec {
   std::string id;
@@ -25,10 +27,9 @@ struct JobSpec {
   /// A restarted daemon continues the job from checkpoint.h5 (or from the start).
   bool resume = false;
   /// Observable records the job's event log already holds: after a resume the engine
-  /// recomputes some of them, and those are not logged twice.
+  /// recomputes some of them, and those are not logged twice. (The analysis of a resumed
+  /// job is rebuilt from the trajectory and the checkpoint, as the CLI's: io::RunRecorder.)
   std::int64_t logged_observables = 0;
-  /// The logged records, fed to the analysis before a resume continues.
-  std::vector<ObservableRecord> logged_records;
 };
 
 struct RunOutcome {
@@ -46,7 +47,10 @@ class JobListener {
   virtual ~JobListener() = default;
   /// Called before a queued job starts; a failure here fails it without running.
   virtual std::optional<Failure> admit(const std::string& id) = 0;
-  virtual void on_started(const std::string& id, std::shared_ptr<LiveAnalysis> analysis) = 0;
+  /// analysis: the run's, fed by the worker while HTTP threads read it (it is internally
+  /// synchronised).
+  virtual void on_started(const std::string& id,
+                          std::shared_ptr<analysis::RunAnalysis> analysis) = 0;
   virtual void on_progress(const std::string& id, const nlohmann::json& progress) = 0;
   virtual void on_observables(const std::string& id, const nlohmann::json& record) = 0;
   virtual void on_log(const std::string& id, const std::string& line) = 0;

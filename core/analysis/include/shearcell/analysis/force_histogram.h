@@ -27,6 +27,11 @@ class ForceHistogram {
   /// is zero or not finite, e.g. rolling torques of a scene without rolling resistance.
   bool add_normalised(std::span<const double> magnitudes);
   void merge(const ForceHistogram& other);
+  /// A histogram with exactly these contents (the accessors below of another one), for
+  /// checkpoints. Throws std::invalid_argument on negative numbers or more binned samples
+  /// than the total.
+  static ForceHistogram from_counts(std::span<const std::int64_t, kBins> counts, std::int64_t total,
+                                    std::int64_t records, std::int64_t zero_records);
 
   static double lower_edge(std::size_t bin);
   static double upper_edge(std::size_t bin);

@@ -10,6 +10,10 @@
 //
 // Thread safety: every member function may be called from any thread; calls are
 // serialised by an internal mutex (the service reads finish() while the job feeds it).
+//
+// Resuming a run: records and frames are in the trajectory and are fed again; the contact
+// forces are not, so their accumulator is saved with each checkpoint
+// (contact_force_state()) and put back on resume (restore_contact_force_state()).
 #pragma once
 
 #include <cstddef>
@@ -25,6 +29,7 @@
 #include "shearcell/analysis/block_average.h"
 #include "shearcell/analysis/critical_state_detector.h"
 #include "shearcell/analysis/distribution_fit.h"
+#include "shearcell/analysis/force_histogram.h"
 #include "shearcell/analysis/saturating_fit.h"
 #include "shearcell/observables.h"
 #include "shearcell/simulation.h"
@@ -45,6 +50,23 @@ struct AnalysisOptions {
 /// Names of the critical-state averages, in the order they are reported.
 const std::vector<std::string>& averaged_observables();
 
+/// The contact-force accumulator of a RunAnalysis as plain arrays, exact (integers and
+/// the doubles as they were): one entry per strain chunk (strain_chunks.h), each holding
+/// the normal, tangential and rolling histograms (kinds 0, 1, 2) of its output steps.
+/// Chunk k, kind j: counts[(k * kKinds + j) * kBins + bin]; totals, records and
+/// zero_records[k * kKinds + j] (ForceHistogram's accessors).
+struct ContactForceState {
+  static constexpr std::size_t kKinds = 3;
+  static constexpr std::size_t kBins = ForceHistogram::kBins;
+  std::int64_t items_per_chunk = 1;
+  std::vector<double> strain_begin, strain_end;             ///< per chunk
+  std::vector<std::int64_t> items;                          ///< output steps per chunk
+  std::vector<std::int64_t> counts;                         ///< chunks x kKinds x kBins
+  std::vector<std::int64_t> totals, records, zero_records;  ///< chunks x kKinds
+  std::size_t chunk_count() const { return items.size(); }
+  bool operator==(const ContactForceState&) const = default;
+};
+
 class RunAnalysis {
  public:
   RunAnalysis();
@@ -64,6 +86,15 @@ class RunAnalysis {
   /// (0 when there was none).
   double sheared_strain() const;
   AnalysisSummary finish() const;
+
+  /// What add_contact_forces() accumulated so far, for a checkpoint.
+  ContactForceState contact_force_state() const;
+  /// Replaces the contact-force accumulator by a saved one (what add_contact_forces() gave
+  /// so far is dropped): a run resumed from a checkpoint restores the state saved with it,
+  /// then its force distributions are those of the uninterrupted run. Throws
+  /// std::invalid_argument, leaving the accumulator as it was, when the arrays disagree
+  /// in length or could not have been produced by contact_force_state().
+  void restore_contact_force_state(const ContactForceState& state);
 
  private:
   struct Impl;

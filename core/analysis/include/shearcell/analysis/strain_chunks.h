@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -42,13 +43,33 @@ class StrainChunks {
   std::size_t size() const { return chunks_.size(); }
   std::int64_t items_per_chunk() const { return items_per_chunk_; }
 
- private:
   struct Chunk {
     double strain_begin, strain_end;
-    std::int64_t items;
+    std::int64_t items;  ///< 1 .. items_per_chunk()
     T data;
   };
+  const std::vector<Chunk>& chunks() const { return chunks_; }
 
+  /// Replaces the contents by chunks() and items_per_chunk() of another instance (a
+  /// checkpoint's), so that later add() calls continue exactly as they would have there.
+  /// More chunks than the capacity are coarsened to fit. Throws std::invalid_argument
+  /// when the chunks could not have been built by add().
+  void restore(std::int64_t items_per_chunk, std::vector<Chunk> chunks) {
+    if (items_per_chunk < 1) throw std::invalid_argument("items per chunk below 1");
+    for (std::size_t k = 0; k < chunks.size(); ++k) {
+      const Chunk& c = chunks[k];
+      if (c.items < 1 || c.items > items_per_chunk)
+        throw std::invalid_argument("chunk item count outside 1 .. items per chunk");
+      if (!(c.strain_begin <= c.strain_end) ||
+          (k > 0 && !(chunks[k - 1].strain_end <= c.strain_begin)))
+        throw std::invalid_argument("chunk strains not in non-decreasing order");
+    }
+    chunks_ = std::move(chunks);
+    items_per_chunk_ = items_per_chunk;
+    while (chunks_.size() > capacity_) coarsen();
+  }
+
+ private:
   void coarsen() {
     std::vector<Chunk> merged;
     merged.reserve(chunks_.size() / 2 + 1);

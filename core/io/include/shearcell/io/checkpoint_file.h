@@ -1,5 +1,8 @@
 // Checkpoints: a Snapshot in its own HDF5 file, replaced atomically (temporary file,
-// fsync, rename) so that a crash leaves the previous checkpoint intact.
+// fsync, rename) so that a crash leaves the previous checkpoint intact. A checkpoint may
+// also carry the run analysis's contact-force accumulator (group /analysis/contact_forces,
+// docs/trajectory.md), which is in no trajectory; checkpoints written before it existed
+// lack it and still resume.
 #pragma once
 
 #include <cstdint>
@@ -7,19 +10,26 @@
 #include <string>
 #include <vector>
 
+#include "shearcell/analysis/run_analysis.h"
 #include "shearcell/observables.h"
 #include "shearcell/snapshot.h"
 
 namespace shearcell::io {
 
 /// Writes to checkpoint_temp_path(path), fsyncs, renames over `path`: a failure at any
-/// point leaves the previous checkpoint intact. Throws IoError.
+/// point leaves the previous checkpoint intact. Throws IoError. contact_forces, when given,
+/// is stored beside the snapshot (see read_checkpoint_contact_forces).
 void write_checkpoint(const std::string& path, const Snapshot& snapshot,
-                      const std::string& scene_json);
+                      const std::string& scene_json,
+                      const analysis::ContactForceState* contact_forces = nullptr);
 /// The temporary a checkpoint is written to before it replaces `path`.
 std::string checkpoint_temp_path(const std::string& path);
 /// Throws IoError (missing file, not a checkpoint, corrupt) with a message saying which.
 Snapshot read_checkpoint(const std::string& path, std::string* scene_json = nullptr);
+/// The contact-force accumulator stored with a checkpoint; nullopt when it has none (written
+/// without an analysis, or by a version before it was stored). Throws IoError when the
+/// group is there but unreadable or laid out for other histograms.
+std::optional<analysis::ContactForceState> read_checkpoint_contact_forces(const std::string& path);
 
 /// A trajectory frame as a packing (discs only; springs fresh). frame < 0: the last frame.
 Snapshot read_trajectory_frame(const std::string& trajectory_path, std::int64_t frame);

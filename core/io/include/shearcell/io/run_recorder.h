@@ -19,7 +19,10 @@ struct RecorderOptions {
   std::string checkpoint_path;  ///< "" = no checkpoints
   std::string scene_json;       ///< the submitted scene, verbatim (stored in /parameters)
   /// Set when the run resumes a checkpoint: the trajectory is truncated to the cursor's
-  /// frames_written / observables_written and appended to, instead of created.
+  /// frames_written / observables_written and appended to, instead of created. The
+  /// checkpoint is checkpoint_path's (the one the run resumes from is the one it writes):
+  /// with an analysis, the recorder feeds it the trajectory's records and frames up to the
+  /// cursor and restores the contact-force histograms stored in that checkpoint.
   std::optional<RunCursor> resume_from;
 };
 
