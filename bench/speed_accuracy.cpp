@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -28,7 +29,15 @@ std::vector<double> parse_fractions(int argc, char** argv) {
   if (argc == 3 && std::string(argv[1]) == "--fractions") {
     f.clear();
     std::stringstream list(argv[2]);
-    for (std::string item; std::getline(list, item, ',');) f.push_back(std::stod(item));
+    for (std::string item; std::getline(list, item, ',');) {
+      char* end = nullptr;
+      const double v = std::strtod(item.c_str(), &end);
+      if (end == item.c_str() || *end != '\0' || !(v > 0) || !(v < 1)) {
+        std::fprintf(stderr, "speed_accuracy: '%s' is not a dt_fraction in (0, 1)\n", item.c_str());
+        std::exit(2);
+      }
+      f.push_back(v);
+    }
   } else if (argc != 1) {
     std::fprintf(stderr, "usage: speed_accuracy [--fractions a,b,...]\n");
     std::exit(2);
