@@ -78,6 +78,19 @@ inline PreparedPacking prepare_packing(const Scene& scene, const EngineOptions& 
   return out;
 }
 
+/// A command-line count in [1, max]; exits with a message naming the flag otherwise.
+inline std::int64_t positive_count(const std::string& flag, const std::string& text,
+                                   long long max = 1'000'000'000'000LL) {
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (end == text.c_str() || *end != '\0' || v < 1 || v > max) {
+    std::fprintf(stderr, "%s needs an integer in [1, %lld], got '%s'\n", flag.c_str(), max,
+                 text.c_str());
+    std::exit(2);
+  }
+  return v;
+}
+
 inline double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];

@@ -40,13 +40,13 @@ Options parse(int argc, char** argv) {
     if (a == "--scene")
       o.scene = next();
     else if (a == "--steps")
-      o.steps = std::stoll(next());
+      o.steps = bench::positive_count(a, next());
     else if (a == "--repeat")
-      o.repeat = std::stoi(next());
+      o.repeat = static_cast<int>(bench::positive_count(a, next(), 4096));
     else if (a == "--replicate")
-      o.replicate = std::stoi(next());
+      o.replicate = static_cast<int>(bench::positive_count(a, next(), 4096));
     else if (a == "--threads")
-      o.threads = std::stoi(next());
+      o.threads = static_cast<int>(bench::positive_count(a, next(), 4096));
     else if (a == "--model")
       o.models = {next()};
     else {
