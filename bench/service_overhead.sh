@@ -32,10 +32,12 @@ start_daemon() {
   PORT=$(grep -o '"port":[0-9]*' "$WORK/err" | head -1 | cut -d: -f2)
 }
 
-# The example scene of the README, with five times its observable rate so the stream works.
+# The example scene of the README, sheared to 0.2, with five times its observable rate so
+# the stream works.
 $PY - > "$WORK/scene.json" <<'PY'
 import json
 scene = json.load(open("api/examples/quick_shear.json"))
+scene["protocol"][1]["strain"] = 0.2  # the figures in docs/service.md were measured so
 scene["output"]["observables_every"] = {"strain": 0.001}
 print(json.dumps(scene))
 PY
@@ -95,7 +97,7 @@ for _ in range(runs):  # interleaved, so drift of the machine hits both alike
     daemon.append(wall)
     run_s.append(inside)
 mc, md, mr = statistics.median(cli), statistics.median(daemon), statistics.median(run_s)
-print(f"1. quick_shear (256 discs, observables every 0.001 strain), {runs} interleaved runs each:")
+print(f"1. quick_shear to strain 0.2 (256 discs, observables every 0.001 strain), {runs} interleaved runs each:")
 print(f"   shearcell run (process wall):             median {mc:.3f} s "
       f"(runs {min(cli):.3f}-{max(cli):.3f})")
 print(f"   daemon, submit to end event, NDJSON stream + long-poll ({events} observable events): "

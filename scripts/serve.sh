@@ -21,7 +21,7 @@ cat <<MSG
 
 shearcelld on $url (data in ./data). In another terminal:
 
-  # submit the example scene (256 discs, ~5 s; prints the job, with its id)
+  # submit the example scene (256 discs, ~10 s; prints the job, with its id)
   curl --json @api/examples/quick_shear.json $url/v1/jobs
 
   # or the paper's scene (1024 discs between rough walls, mu_c = 0.5, ~5 min)

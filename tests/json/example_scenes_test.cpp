@@ -49,7 +49,7 @@ TEST(ExampleScenes, QuickShearCompressesWithoutFriction) {
   EXPECT_FALSE(scene.protocol[0].contact->tangential.has_value());
   EXPECT_FALSE(scene.protocol[0].contact->rolling.has_value());
   EXPECT_TRUE(scene.contact.tangential.has_value());
-  EXPECT_EQ(scene.protocol[1].strain, 0.2);
+  EXPECT_EQ(scene.protocol[1].strain, 0.5);  // enough to reach the critical state
   EXPECT_EQ(scene.output.frames_every->value, 0.05);
   EXPECT_EQ(scene.output.observables_every->value, 0.005);
 }
