@@ -43,6 +43,26 @@ bool valid_tag_key(const std::string& k) {
 
 }  // namespace
 
+void JobManager::parse_tags(const nlohmann::json& tags, std::map<std::string, std::string>& out,
+                            std::vector<ProblemFieldError>& errors) {
+  if (!tags.is_object()) {
+    errors.push_back({"/tags", "must be an object of strings"});
+    return;
+  }
+  if (tags.size() > 32) errors.push_back({"/tags", "at most 32 tags"});
+  for (const auto& [k, v] : tags.items()) {
+    const std::string pointer = (nlohmann::json::json_pointer("/tags") / k).to_string();
+    if (!valid_tag_key(k))
+      errors.push_back({pointer, "tag names are 1-64 of A-Z a-z 0-9 _ . -"});
+    else if (!v.is_string())
+      errors.push_back({pointer, "must be a string"});
+    else if (v.get<std::string>().size() > 256)
+      errors.push_back({pointer, "at most 256 characters"});
+    else
+      out[k] = v.get<std::string>();
+  }
+}
+
 JobManager::JobManager(const ServerConfig& config, JobStore& store, Metrics& metrics)
     : config_(config), store_(store), metrics_(metrics) {}
 
@@ -155,25 +175,10 @@ ApiResult JobManager::submit(const nlohmann::json& body, const std::string& key)
     std::vector<ProblemFieldError> errors;
     for (const auto& [k, v] : body.items()) {
       if (k == "scene") continue;
-      if (k != "tags") {
+      if (k == "tags")
+        parse_tags(v, tags, errors);
+      else
         errors.push_back({"/" + k, "unknown field; expected scene and tags"});
-        continue;
-      }
-      if (!v.is_object()) {
-        errors.push_back({"/tags", "must be an object of strings"});
-        continue;
-      }
-      if (v.size() > 32) errors.push_back({"/tags", "at most 32 tags"});
-      for (const auto& [tk, tv] : v.items()) {
-        if (!valid_tag_key(tk))
-          errors.push_back({"/tags/" + tk, "tag names are 1-64 of A-Z a-z 0-9 _ . -"});
-        else if (!tv.is_string())
-          errors.push_back({"/tags/" + tk, "must be a string"});
-        else if (tv.get<std::string>().size() > 256)
-          errors.push_back({"/tags/" + tk, "at most 256 characters"});
-        else
-          tags[tk] = tv.get<std::string>();
-      }
     }
     if (!errors.empty()) {
       Problem p = Problem::make(422, "invalid-request", "the job request is invalid");

@@ -114,17 +114,8 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
       if (!body["values"][i].is_number())
         errors.push_back({"/values/" + std::to_string(i), "must be a number to be fitted"});
   std::map<std::string, std::string> base_tags;
-  if (body.contains("tags")) {
-    if (!body["tags"].is_object())
-      errors.push_back({"/tags", "must be an object of strings"});
-    else
-      for (const auto& [k, v] : body["tags"].items()) {
-        if (!v.is_string())
-          errors.push_back({"/tags/" + k, "must be a string"});
-        else
-          base_tags[k] = v.get<std::string>();
-      }
-  }
+  // The same rules as a job's tags: they become the tags of every job of the sweep.
+  if (body.contains("tags")) JobManager::parse_tags(body["tags"], base_tags, errors);
   if (!errors.empty()) {
     Problem p = Problem::make(422, "invalid-request", "the sweep request is invalid");
     p.errors = std::move(errors);

@@ -80,6 +80,25 @@ TEST_F(BadInput, InvalidSceneListsEveryPointer) {
   EXPECT_TRUE(has_pointer(ff, "/particles/from_file"));
 }
 
+TEST_F(BadInput, SweepTagsFollowTheJobTagRules) {
+  start();
+  // Every job of a sweep carries its tags, so they are checked as a job's are: a name
+  // with ':' or '/' could never be listed with ?tag=KEY:VALUE.
+  const json bad_tags = {{"a:b", "x"}, {"c/d", "x"}, {"ok", std::string(300, 'v')}};
+  const json p = expect_problem(
+      post_json(
+          "/v1/sweeps",
+          {{"scene", load_scene()}, {"parameter", "/seed"}, {"values", {1}}, {"tags", bad_tags}}),
+      422, "invalid-request");
+  EXPECT_TRUE(has_pointer(p, "/tags/a:b")) << p.dump();
+  EXPECT_TRUE(has_pointer(p, "/tags/c~1d")) << p.dump();
+  EXPECT_TRUE(has_pointer(p, "/tags/ok")) << p.dump();
+  const json j = expect_problem(
+      post_json("/v1/jobs", {{"scene", load_scene()}, {"tags", bad_tags}}), 422, "invalid-request");
+  EXPECT_EQ(j["errors"], p["errors"]);
+  EXPECT_EQ(get_json("/v1/jobs")["jobs"].size(), 0u);
+}
+
 TEST_F(BadInput, LimitsAreNamed) {
   start();
   json scene = load_scene();

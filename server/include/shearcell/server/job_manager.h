@@ -79,6 +79,11 @@ class JobManager : public JobListener {
   void on_finished(const std::string& id, const RunOutcome& outcome) override;
 
   static Problem not_found(const std::string& id);
+  /// Checks a request's `tags` (at most 32; names 1-64 of [A-Za-z0-9_.-], so that
+  /// `?tag=KEY:VALUE` can name them; string values up to 256 characters) into `out`;
+  /// errors point at /tags/...
+  static void parse_tags(const nlohmann::json& tags, std::map<std::string, std::string>& out,
+                         std::vector<ProblemFieldError>& errors);
 
  private:
   JobSpec spec_for(const Job& job) const;
