@@ -55,17 +55,6 @@ std::int64_t EventLog::append(const std::string& type, nlohmann::json data, bool
   return seq;
 }
 
-std::vector<Event> EventLog::after(std::int64_t after, std::size_t limit) const {
-  std::lock_guard lock(mutex_);
-  std::vector<Event> out;
-  const auto first = static_cast<std::size_t>(std::max<std::int64_t>(after, 0));
-  for (std::size_t i = first; i < events_.size(); ++i) {
-    out.push_back(events_[i]);
-    if (limit > 0 && out.size() >= limit) break;
-  }
-  return out;
-}
-
 std::vector<EventLine> EventLog::lines_after(std::int64_t after, std::size_t limit) const {
   std::lock_guard lock(mutex_);
   std::vector<EventLine> out;

@@ -468,9 +468,7 @@ void JobManager::recover() {
   for (auto& job : resume) {
     JobSpec spec = spec_for(*job);
     spec.resume = true;
-    for (const auto& e : job->events.after(0)) {
-      if (e.type == "observables") ++spec.logged_observables;
-    }
+    spec.logged_observables = job->events.count("observables");
     {
       std::lock_guard lock(job->mutex);
       ++job->resumes;

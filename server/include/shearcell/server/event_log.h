@@ -42,9 +42,8 @@ class EventLog {
   void open(const std::string& path);
   /// Appends and wakes every waiter; returns the new seq. sync: fdatasync the file.
   std::int64_t append(const std::string& type, nlohmann::json data, bool sync = false);
-  /// Events with seq > after, at most limit (0 = all), as their JSON lines.
-  std::vector<Event> after(std::int64_t after, std::size_t limit = 0) const;
-  /// The same window as after(), text only (streams copy no JSON trees).
+  /// Events with seq > after, at most limit (0 = all), as their JSON text (streams copy
+  /// no JSON trees).
   std::vector<EventLine> lines_after(std::int64_t after, std::size_t limit) const;
   /// Observable records with seq > after, at most limit.
   EventPage observables_after(std::int64_t after, std::size_t limit) const;
