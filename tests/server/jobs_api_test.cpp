@@ -296,17 +296,16 @@ TEST_F(JobsApi, AnalysisIsConflictBeforeShear) {
 
 TEST_F(JobsApi, FromJobStartsFromTheFinalCheckpoint) {
   start();
+  const std::string blocker = submit(long_scene());  // keeps prep queued (one worker)
   const std::string prep = submit(load_scene());
   json next = load_scene();
   next["particles"] = {{"from_job", prep}};
   next["protocol"] =
       json::array({{{"stage", "shear"}, {"inertial_number", 0.01}, {"strain", 0.02}}});
   // Unfinished source: 422 at the pointer.
-  auto early = post_json("/v1/jobs", next);
-  ASSERT_TRUE(early);
-  if (early->status == 422) {
-    EXPECT_TRUE(has_pointer(json::parse(early->body), "/particles/from_job"));
-  }
+  const json early = expect_problem(post_json("/v1/jobs", next), 422, "invalid-scene");
+  EXPECT_TRUE(has_pointer(early, "/particles/from_job")) << early.dump();
+  client()->Post(("/v1/jobs/" + blocker + "/cancel").c_str());
   wait_for(prep, {"succeeded"});
   const std::string id = submit(next);
   const json job = wait_for(id, {"succeeded", "failed"});

@@ -43,14 +43,14 @@ TEST_F(Streams, LongPollWaitsForRecords) {
   EXPECT_EQ(all["items"].size(), seqs.size());
 }
 
-TEST_F(Streams, NdjsonFollowsLiveWithHeartbeatsUntilEnd) {
+TEST_F(Streams, NdjsonFollowsLiveUntilEnd) {
   start();
   const std::string id = submit(long_scene());
   std::string received;
   std::atomic<bool> saw_observables{false};
   std::thread canceller([&] {
     while (!saw_observables.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // > heartbeat interval
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // a while of live events
     client()->Post(("/v1/jobs/" + id + "/cancel").c_str());
   });
   auto c = client();
@@ -78,22 +78,32 @@ TEST_F(Streams, NdjsonFollowsLiveWithHeartbeatsUntilEnd) {
   }
 }
 
-TEST_F(Streams, SseHasIdsAndHeartbeats) {
+TEST_F(Streams, QuietStreamsSendHeartbeats) {
   start();
-  const std::string id = submit(long_scene());
-  wait_for(id, {"running"});
-  std::string received;
-  auto c = client();
-  const auto t0 = std::chrono::steady_clock::now();
-  c->Get(("/v1/jobs/" + id + "/events").c_str(), httplib::Headers{{"Accept", "text/event-stream"}},
-         [&](const char* data, std::size_t n) {
-           received.append(data, n);
-           return std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1500);
-         });
-  EXPECT_NE(received.find("id: 1\nevent: state\ndata: {"), std::string::npos)
-      << received.substr(0, 300);
+  // One worker: the second job stays queued, so its streams see one event and then only
+  // heartbeats (every 0.3 s here).
+  const std::string blocker = submit(long_scene());
+  const std::string id = submit(load_scene());
+  const auto follow = [&](const httplib::Headers& headers) {
+    std::string received;
+    const auto t0 = std::chrono::steady_clock::now();
+    client()->Get(("/v1/jobs/" + id + "/events").c_str(), headers,
+                  [&](const char* data, std::size_t n) {
+                    received.append(data, n);
+                    return std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1200);
+                  });
+    return received;
+  };
+  const std::string sse = follow({{"Accept", "text/event-stream"}});
+  EXPECT_EQ(sse.rfind("retry: 2000\n\nid: 1\nevent: state\ndata: {", 0), 0u) << sse;
+  EXPECT_NE(sse.find("\n\n: heartbeat\n\n"), std::string::npos) << sse;
+  const std::string ndjson = follow({});
+  EXPECT_EQ(ndjson.rfind("{\"data\":{\"state\":\"queued\"}", 0), 0u) << ndjson;
+  EXPECT_NE(ndjson.find("}\n\n"), std::string::npos) << "an empty line is a heartbeat";
+  EXPECT_EQ(get_json("/v1/jobs/" + id)["state"], "queued");
   client()->Post(("/v1/jobs/" + id + "/cancel").c_str());
-  wait_for(id, {"cancelled"});
+  client()->Post(("/v1/jobs/" + blocker + "/cancel").c_str());
+  wait_for(blocker, {"cancelled"});
 }
 
 TEST_F(Streams, CapAnswers503AndFreesSlots) {
