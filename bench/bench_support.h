@@ -78,18 +78,45 @@ inline PreparedPacking prepare_packing(const Scene& scene, const EngineOptions& 
   return out;
 }
 
-/// A command-line count in [1, max]; exits with a message naming the flag otherwise.
-inline std::int64_t positive_count(const std::string& flag, const std::string& text,
-                                   long long max = 1'000'000'000'000LL) {
-  char* end = nullptr;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (end == text.c_str() || *end != '\0' || v < 1 || v > max) {
-    std::fprintf(stderr, "%s needs an integer in [1, %lld], got '%s'\n", flag.c_str(), max,
-                 text.c_str());
+/// The flags of a benchmark's command line, each with a value:
+///   for (FlagReader f(argc, argv, usage); f.next();)
+///     if (f.is("--steps")) o.steps = f.count(); else ... else f.unknown();
+/// Every problem (a missing or malformed value, an unknown flag) exits 2 with a message.
+class FlagReader {
+ public:
+  FlagReader(int argc, char** argv, const char* usage) : argc_(argc), argv_(argv), usage_(usage) {}
+
+  bool next() { return ++k_ < argc_; }
+  bool is(const char* flag) const { return flag_() == flag; }
+  std::string text() {
+    if (k_ + 1 >= argc_) fail(flag_() + " needs a value");
+    return argv_[++k_];
+  }
+  /// An integer value in [1, max].
+  std::int64_t count(long long max = 1'000'000'000'000LL) {
+    const std::string flag = flag_(), value = text();
+    char* end = nullptr;
+    const long long v = std::strtoll(value.c_str(), &end, 10);
+    if (end == value.c_str() || *end != '\0' || v < 1 || v > max)
+      fail(flag + " needs an integer in [1, " + std::to_string(max) + "], got '" + value + "'");
+    return v;
+  }
+  /// Threads, repeats, replicas.
+  int small_count() { return static_cast<int>(count(4096)); }
+  [[noreturn]] void unknown() const { fail("unknown option " + flag_()); }
+  [[noreturn]] void fail(const std::string& why) const {
+    std::fprintf(stderr, "%s\n%s\n", why.c_str(), usage_);
     std::exit(2);
   }
-  return v;
-}
+
+ private:
+  std::string flag_() const { return argv_[k_]; }
+
+  int argc_;
+  char** argv_;
+  const char* usage_;
+  int k_ = 0;
+};
 
 inline double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());

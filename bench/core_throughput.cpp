@@ -28,32 +28,26 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (a == "--scene")
-      o.scene = next();
-    else if (a == "--steps")
-      o.steps = bench::positive_count(a, next());
-    else if (a == "--repeat")
-      o.repeat = static_cast<int>(bench::positive_count(a, next(), 4096));
-    else if (a == "--replicate")
-      o.replicate = static_cast<int>(bench::positive_count(a, next(), 4096));
-    else if (a == "--threads")
-      o.threads = static_cast<int>(bench::positive_count(a, next(), 4096));
-    else if (a == "--model")
-      o.models = {next()};
-    else {
-      std::fprintf(stderr,
-                   "usage: core_throughput [--scene FILE] [--steps N] [--repeat R] "
-                   "[--replicate K] [--threads T] [--model full|frictionless]\n");
-      std::exit(2);
+  for (bench::FlagReader f(argc, argv,
+                           "usage: core_throughput [--scene FILE] [--steps N] [--repeat R] "
+                           "[--replicate K] [--threads T] [--model full|frictionless]");
+       f.next();) {
+    if (f.is("--scene"))
+      o.scene = f.text();
+    else if (f.is("--steps"))
+      o.steps = f.count();
+    else if (f.is("--repeat"))
+      o.repeat = f.small_count();
+    else if (f.is("--replicate"))
+      o.replicate = f.small_count();
+    else if (f.is("--threads"))
+      o.threads = f.small_count();
+    else if (f.is("--model")) {
+      o.models = {f.text()};
+      if (o.models[0] != "full" && o.models[0] != "frictionless")
+        f.fail("--model is full or frictionless, not '" + o.models[0] + "'");
+    } else {
+      f.unknown();
     }
   }
   return o;

@@ -25,24 +25,20 @@ using namespace shearcell;
 namespace {
 
 std::vector<double> parse_fractions(int argc, char** argv) {
-  std::vector<double> f = {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3};
-  if (argc == 3 && std::string(argv[1]) == "--fractions") {
-    f.clear();
-    std::stringstream list(argv[2]);
+  std::vector<double> fractions = {0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3};
+  for (bench::FlagReader f(argc, argv, "usage: speed_accuracy [--fractions a,b,...]"); f.next();) {
+    if (!f.is("--fractions")) f.unknown();
+    fractions.clear();
+    std::stringstream list(f.text());
     for (std::string item; std::getline(list, item, ',');) {
       char* end = nullptr;
       const double v = std::strtod(item.c_str(), &end);
-      if (end == item.c_str() || *end != '\0' || !(v > 0) || !(v < 1)) {
-        std::fprintf(stderr, "speed_accuracy: '%s' is not a dt_fraction in (0, 1)\n", item.c_str());
-        std::exit(2);
-      }
-      f.push_back(v);
+      if (end == item.c_str() || *end != '\0' || !(v > 0) || !(v < 1))
+        f.fail("'" + item + "' is not a dt_fraction in (0, 1)");
+      fractions.push_back(v);
     }
-  } else if (argc != 1) {
-    std::fprintf(stderr, "usage: speed_accuracy [--fractions a,b,...]\n");
-    std::exit(2);
   }
-  return f;
+  return fractions;
 }
 
 Scene with_fraction(Scene scene, double fraction) {

@@ -35,31 +35,22 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "%s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (a == "--scene") {
-      o.scene = next();
-    } else if (a == "--steps") {
-      o.steps = bench::positive_count(a, next());
-    } else if (a == "--repeat") {
-      o.repeat = static_cast<int>(bench::positive_count(a, next(), 4096));
-    } else if (a == "--threads") {
-      o.threads = static_cast<int>(bench::positive_count(a, next(), 4096));
-    } else if (a == "--dir") {
-      o.dir = next();
-    } else {
-      std::fprintf(stderr,
-                   "usage: trajectory_overhead [--scene FILE] [--steps N] [--repeat R] "
-                   "[--threads T] [--dir DIR]\n");
-      std::exit(2);
-    }
+  for (bench::FlagReader f(argc, argv,
+                           "usage: trajectory_overhead [--scene FILE] [--steps N] [--repeat R] "
+                           "[--threads T] [--dir DIR]");
+       f.next();) {
+    if (f.is("--scene"))
+      o.scene = f.text();
+    else if (f.is("--steps"))
+      o.steps = f.count();
+    else if (f.is("--repeat"))
+      o.repeat = f.small_count();
+    else if (f.is("--threads"))
+      o.threads = f.small_count();
+    else if (f.is("--dir"))
+      o.dir = f.text();
+    else
+      f.unknown();
   }
   return o;
 }
