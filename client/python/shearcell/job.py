@@ -8,10 +8,10 @@ import time
 from pathlib import Path
 from typing import Any, Dict, Iterator, List, Optional, Union
 
-from .errors import ConnectionFailed, JobFailed, ProtocolError, ServiceUnavailable
+from .errors import ConnectionFailed, JobFailed, ProtocolError
 from .events import Backoff, EventStream
 from .progress import ProgressBar
-from .transport import Transport
+from .resource import Resource
 
 __all__ = ["Job", "TERMINAL_STATES", "describe_failure"]
 
@@ -27,25 +27,15 @@ def _record_of(item: Any) -> Dict[str, Any]:
     return item
 
 
-class Job:
-    """A handle on one job; ``document`` is the last job resource fetched.
+class Job(Resource):
+    """A handle on one job; ``document`` is the last job resource fetched (state,
+    scene, progress, timings, error, summary).
 
     The handle is cheap: creating one does not contact the daemon, and every method
     asks the daemon afresh, so a Job survives a daemon restart.
     """
 
-    def __init__(self, transport: Transport, job_id: str, document: Optional[Dict[str, Any]] = None) -> None:
-        self._transport = transport
-        self.id = job_id
-        self.document: Dict[str, Any] = dict(document or {"id": job_id})
-
-    def __repr__(self) -> str:
-        return f"Job({self.id!r}, state={self.state!r})"
-
-    @property
-    def state(self) -> Optional[str]:
-        """The state in the last fetched document (call ``status()`` to refresh)."""
-        return self.document.get("state")
+    collection = "jobs"
 
     @property
     def progress(self) -> Dict[str, Any]:
@@ -54,19 +44,6 @@ class Job:
     @property
     def tags(self) -> Dict[str, Any]:
         return dict(self.document.get("tags") or {})
-
-    def _path(self, suffix: str = "") -> str:
-        return f"/v1/jobs/{self.id}{suffix}"
-
-    def status(self) -> Dict[str, Any]:
-        """Fetch the job resource (state, scene, progress, timings, error, summary)."""
-        doc = self._transport.json("GET", self._path())
-        if not isinstance(doc, dict):
-            raise ProtocolError(f"GET {self._path()} did not answer a JSON object")
-        self.document = doc
-        return doc
-
-    refresh = status
 
     def wait(
         self,
@@ -92,12 +69,7 @@ class Job:
         doc = self.document
         try:
             while True:
-                try:
-                    doc = self.status()
-                    backoff.reset()
-                except (ConnectionFailed, ServiceUnavailable) as exc:
-                    backoff.wait(exc, getattr(exc, "retry_after", None))
-                    continue
+                doc = self._status_retrying(backoff)
                 state = doc.get("state")
                 bar.update(doc.get("progress"), state)
                 if state in TERMINAL_STATES:

@@ -6,11 +6,10 @@ import time
 from dataclasses import dataclass
 from typing import Any, Dict, List, Optional
 
-from .errors import ConnectionFailed, ProtocolError, ServiceUnavailable
 from .events import Backoff
 from .job import TERMINAL_STATES, Job
 from .progress import ProgressBar
-from .transport import Transport
+from .resource import Resource
 
 __all__ = ["Sweep", "SweepMember"]
 
@@ -24,7 +23,7 @@ class SweepMember:
     job: Job
 
 
-class Sweep:
+class Sweep(Resource):
     """A handle on one sweep; ``document`` is the last sweep resource fetched.
 
     ``table`` (one row per value: critical-state means and error bars over seeds) and
@@ -32,17 +31,7 @@ class Sweep:
     does not recompute them, so every client sees the same numbers.
     """
 
-    def __init__(self, transport: Transport, sweep_id: str, document: Optional[Dict[str, Any]] = None) -> None:
-        self._transport = transport
-        self.id = sweep_id
-        self.document: Dict[str, Any] = dict(document or {"id": sweep_id})
-
-    def __repr__(self) -> str:
-        return f"Sweep({self.id!r}, state={self.state!r})"
-
-    @property
-    def state(self) -> Optional[str]:
-        return self.document.get("state")
+    collection = "sweeps"
 
     @property
     def parameter(self) -> Optional[str]:
@@ -77,15 +66,6 @@ class Sweep:
         fit = self.document.get("fit")
         return dict(fit) if isinstance(fit, dict) else None
 
-    def status(self) -> Dict[str, Any]:
-        doc = self._transport.json("GET", f"/v1/sweeps/{self.id}")
-        if not isinstance(doc, dict):
-            raise ProtocolError(f"GET /v1/sweeps/{self.id} did not answer a JSON object")
-        self.document = doc
-        return doc
-
-    refresh = status
-
     def finished(self) -> bool:
         """True when the aggregate state, or else every member job, is terminal."""
         if self.state in TERMINAL_STATES:
@@ -94,7 +74,7 @@ class Sweep:
         return bool(entries) and all(e.get("state") in TERMINAL_STATES for e in entries)
 
     def cancel(self) -> Dict[str, Any]:
-        doc = self._transport.json("POST", f"/v1/sweeps/{self.id}/cancel")
+        doc = self._transport.json("POST", self._path("/cancel"))
         return doc if isinstance(doc, dict) else {}
 
     def wait(self, progress: bool = True, *, timeout: Optional[float] = None,
@@ -109,12 +89,7 @@ class Sweep:
         backoff = Backoff(initial=poll_interval, maximum=5.0, give_up_after=reconnect_for)
         try:
             while True:
-                try:
-                    doc = self.status()
-                    backoff.reset()
-                except (ConnectionFailed, ServiceUnavailable) as exc:
-                    backoff.wait(exc, getattr(exc, "retry_after", None))
-                    continue
+                doc = self._status_retrying(backoff)
                 entries = doc.get("jobs") or []
                 done = sum(1 for e in entries if e.get("state") in TERMINAL_STATES)
                 bar.update({"fraction": done / len(entries) if entries else None,
