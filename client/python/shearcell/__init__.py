@@ -8,22 +8,8 @@ the client works on a bare interpreter.
 
 __version__ = "0.1.0"
 
-from .errors import (  # noqa: E402  (the version must exist before transport imports it)
-    BadRequest,
-    Conflict,
-    ConnectionFailed,
-    Forbidden,
-    InvalidScene,
-    JobFailed,
-    NotFound,
-    PayloadTooLarge,
-    ProtocolError,
-    ServerError,
-    ServiceUnavailable,
-    ShearcellError,
-    Unauthorized,
-    UnsupportedMediaType,
-)
+from . import errors  # noqa: E402  (the version must exist before transport imports it)
+from .errors import *  # noqa: E402,F401,F403  (the exception classes: errors.__all__)
 from .events import Event  # noqa: E402
 from .job import Job, TERMINAL_STATES  # noqa: E402
 from .sweep import Sweep, SweepMember  # noqa: E402
@@ -37,18 +23,5 @@ __all__ = [
     "SweepMember",
     "Event",
     "TERMINAL_STATES",
-    "ShearcellError",
-    "ConnectionFailed",
-    "ProtocolError",
-    "BadRequest",
-    "Unauthorized",
-    "Forbidden",
-    "NotFound",
-    "Conflict",
-    "PayloadTooLarge",
-    "UnsupportedMediaType",
-    "InvalidScene",
-    "ServiceUnavailable",
-    "ServerError",
-    "JobFailed",
+    *errors.__all__,
 ]

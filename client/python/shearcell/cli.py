@@ -16,22 +16,7 @@ from typing import Any, Callable, Dict, Mapping, Optional, Sequence
 
 from . import __version__
 from .client import DEFAULT_URL, Client, tag_filter
-from .errors import (
-    BadRequest,
-    Conflict,
-    ConnectionFailed,
-    Forbidden,
-    InvalidScene,
-    JobFailed,
-    NotFound,
-    PayloadTooLarge,
-    ProtocolError,
-    ServerError,
-    ServiceUnavailable,
-    ShearcellError,
-    Unauthorized,
-    UnsupportedMediaType,
-)
+from . import errors
 from .job import TERMINAL_STATES, describe_failure
 from .progress import ProgressBar, describe_progress, progress_fraction
 from .trajectory import MissingDependency
@@ -52,19 +37,19 @@ EXIT_SERVER = 9            # 5xx, unintelligible answers
 EXIT_MISSING_DEPENDENCY = 10
 
 EXIT_CODES = [
-    (JobFailed, EXIT_JOB_FAILED),
-    (ConnectionFailed, EXIT_CONNECTION),
-    (NotFound, EXIT_NOT_FOUND),
-    (Conflict, EXIT_CONFLICT),
-    ((InvalidScene, BadRequest, PayloadTooLarge, UnsupportedMediaType), EXIT_INVALID),
-    ((Unauthorized, Forbidden), EXIT_AUTH),
-    (ServiceUnavailable, EXIT_UNAVAILABLE),
-    ((ServerError, ProtocolError), EXIT_SERVER),
+    (errors.JobFailed, EXIT_JOB_FAILED),
+    (errors.ConnectionFailed, EXIT_CONNECTION),
+    (errors.NotFound, EXIT_NOT_FOUND),
+    (errors.Conflict, EXIT_CONFLICT),
+    ((errors.InvalidScene, errors.BadRequest, errors.PayloadTooLarge, errors.UnsupportedMediaType), EXIT_INVALID),
+    ((errors.Unauthorized, errors.Forbidden), EXIT_AUTH),
+    (errors.ServiceUnavailable, EXIT_UNAVAILABLE),
+    ((errors.ServerError, errors.ProtocolError), EXIT_SERVER),
     (MissingDependency, EXIT_MISSING_DEPENDENCY),
 ]
 
 
-def _exit_code(exc: ShearcellError) -> int:
+def _exit_code(exc: errors.ShearcellError) -> int:
     for classes, code in EXIT_CODES:
         if isinstance(exc, classes):  # type: ignore[arg-type]
             return code
@@ -177,7 +162,7 @@ def _client(args: argparse.Namespace) -> Client:
         try:
             token = Path(token_file).read_text().strip()
         except OSError as exc:
-            raise ShearcellError(f"cannot read token file {token_file}: {exc.strerror or exc}") from exc
+            raise errors.ShearcellError(f"cannot read token file {token_file}: {exc.strerror or exc}") from exc
     return Client(getattr(args, "url", None), token=token, timeout=getattr(args, "timeout", 30.0))
 
 
@@ -434,7 +419,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
     try:
         return _plot(args)
     except ValueError as exc:  # the figures' "no data to plot"
-        raise ShearcellError(f"nothing to plot for {args.target}: {exc}") from exc
+        raise errors.ShearcellError(f"nothing to plot for {args.target}: {exc}") from exc
 
 
 def _plot(args: argparse.Namespace) -> int:
@@ -443,18 +428,18 @@ def _plot(args: argparse.Namespace) -> int:
     target = Path(args.target)
     looks_like_file = os.sep in args.target or target.suffix.lower() in (".h5", ".hdf5")
     if looks_like_file and not target.is_file():
-        raise ShearcellError(f"no such trajectory file: {target}")
+        raise errors.ShearcellError(f"no such trajectory file: {target}")
     if target.is_file():
         written = plots.plot_trajectory_file(target, args.out)
     else:
         client = _client(args)
         try:
             job = client.get_job(args.target)
-        except NotFound:
+        except errors.NotFound:
             written = plots.plot_sweep_result(client.get_sweep(args.target), args.out)
         else:
             if job.state not in TERMINAL_STATES:
-                raise Conflict(f"job {job.id} is {job.state}; plot it when it has finished", status=409)
+                raise errors.Conflict(f"job {job.id} is {job.state}; plot it when it has finished", status=409)
             written = plots.plot_job(job, args.out)
     for path in written:
         print(path)
@@ -478,7 +463,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
-    except ShearcellError as exc:
+    except errors.ShearcellError as exc:
         lines = str(exc).splitlines() or [exc.__class__.__name__]
         print(f"shearcell: error: {lines[0]}", file=sys.stderr)
         for line in lines[1:]:

@@ -27,7 +27,6 @@ __all__ = [
     "ServiceUnavailable",
     "ServerError",
     "JobFailed",
-    "error_from_response",
 ]
 
 
