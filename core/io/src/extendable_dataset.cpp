@@ -58,29 +58,7 @@ hsize_t ExtendableDataset::row_elements() const {
   return std::accumulate(row_shape_.begin(), row_shape_.end(), hsize_t{1}, std::multiplies<>());
 }
 
-void ExtendableDataset::append(const void* data, hsize_t count, hid_t type) {
-  if (count == 0) return;
-  std::vector<hsize_t> dims{rows_ + count}, start{rows_}, extent{count};
-  for (hsize_t s : row_shape_) {
-    dims.push_back(s);
-    start.push_back(0);
-    extent.push_back(s);
-  }
-  errno = 0;
-  ctx_->check_status(H5Dset_extent(dset_.get(), dims.data()), "extend " + name_);
-  H5Handle fspace(ctx_->check(H5Dget_space(dset_.get()), "select rows of " + name_));
-  ctx_->check_status(H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start.data(), nullptr,
-                                         extent.data(), nullptr),
-                     "select rows of " + name_);
-  const int rank = static_cast<int>(extent.size());
-  H5Handle mspace(ctx_->check(H5Screate_simple(rank, extent.data(), nullptr), "select rows"));
-  ctx_->check_status(H5Dwrite(dset_.get(), type, mspace.get(), fspace.get(), H5P_DEFAULT, data),
-                     "write rows of " + name_);
-  rows_ += count;
-}
-
-void ExtendableDataset::read(hsize_t first, hsize_t count, void* out, hid_t type) const {
-  if (count == 0) return;
+ExtendableDataset::RowSelection ExtendableDataset::select_rows(hsize_t first, hsize_t count) const {
   std::vector<hsize_t> start{first}, extent{count};
   for (hsize_t s : row_shape_) {
     start.push_back(0);
@@ -92,8 +70,28 @@ void ExtendableDataset::read(hsize_t first, hsize_t count, void* out, hid_t type
                      "select rows of " + name_);
   const int rank = static_cast<int>(extent.size());
   H5Handle mspace(ctx_->check(H5Screate_simple(rank, extent.data(), nullptr), "select rows"));
-  ctx_->check_status(H5Dread(dset_.get(), type, mspace.get(), fspace.get(), H5P_DEFAULT, out),
-                     "read rows of " + name_);
+  return {std::move(fspace), std::move(mspace)};
+}
+
+void ExtendableDataset::append(const void* data, hsize_t count, hid_t type) {
+  if (count == 0) return;
+  std::vector<hsize_t> dims{rows_ + count};
+  dims.insert(dims.end(), row_shape_.begin(), row_shape_.end());
+  errno = 0;
+  ctx_->check_status(H5Dset_extent(dset_.get(), dims.data()), "extend " + name_);
+  const RowSelection rows = select_rows(rows_, count);
+  ctx_->check_status(H5Dwrite(dset_.get(), type, rows.memory_space.get(), rows.file_space.get(),
+                              H5P_DEFAULT, data),
+                     "write rows of " + name_);
+  rows_ += count;
+}
+
+void ExtendableDataset::read(hsize_t first, hsize_t count, void* out, hid_t type) const {
+  if (count == 0) return;
+  const RowSelection rows = select_rows(first, count);
+  ctx_->check_status(
+      H5Dread(dset_.get(), type, rows.memory_space.get(), rows.file_space.get(), H5P_DEFAULT, out),
+      "read rows of " + name_);
 }
 
 void ExtendableDataset::truncate(hsize_t rows) {

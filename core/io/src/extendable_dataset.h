@@ -57,6 +57,12 @@ class ExtendableDataset {
   void close() { dset_.reset(); }
 
  private:
+  struct RowSelection {
+    H5Handle file_space, memory_space;
+  };
+  /// Rows [first, first + count) of the dataset as it is now, and a matching memory space.
+  RowSelection select_rows(hsize_t first, hsize_t count) const;
+
   H5Handle dset_;
   std::vector<hsize_t> row_shape_;
   hsize_t rows_ = 0;
