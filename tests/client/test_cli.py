@@ -95,3 +95,46 @@ def test_sweep_wait_prints_the_table(daemon, tmp_path) -> None:
     assert "mu_star" in result.stdout
     sweep_id = result.stdout.split()[0]
     assert shearcell.Client(daemon.url).get_sweep(sweep_id).finished()
+
+
+@pytest.mark.parametrize("args, expected", [
+    (["frobnicate"], "invalid choice: 'frobnicate'"),
+    (["status", "--bogus"], "unrecognized arguments: --bogus"),
+    (["submit", "scene.json", "--tag", "novalue"], "a tag is KEY=VALUE"),
+    (["status", "--timeout", "-1"], "a timeout is a positive number of seconds"),
+    (["status", "--url", "http://127.0.0.1:abc"], "not an http(s) URL"),
+    (["status", "--url", "ftp://127.0.0.1"], "not an http(s) URL"),
+    (["sweep", "scene.json", "--parameter", "/seed", "--values", "NaN"], "'NaN' is not a finite number"),
+])
+def test_usage_errors_are_one_line_with_exit_2(args, expected) -> None:
+    result = run_cli(args)
+    assert result.returncode == 2, result.stderr
+    assert result.stderr.startswith("shearcell: error: ") and expected in result.stderr, result.stderr
+    assert result.stderr.count("\n") == 1, result.stderr
+
+
+def test_local_file_errors_are_one_line_with_exit_2(daemon, finished_job, tmp_path) -> None:
+    cases = {"bad.json": '{"name": ', "nan.json": '{"seed": NaN}', "list.json": "[1, 2]"}
+    for name, text in cases.items():
+        (tmp_path / name).write_text(text)
+    not_a_dir = tmp_path / "plain-file"
+    not_a_dir.write_text("")
+    runs = [
+        (["submit", str(tmp_path / "absent.json")], "absent.json"),
+        (["submit", str(tmp_path / "bad.json")], "is not valid JSON"),
+        (["submit", str(tmp_path / "nan.json"), "--tag", "a=b"], "NaN is not a JSON number"),
+        (["sweep", str(tmp_path / "list.json"), "--parameter", "/seed", "--values", "1"], "must hold a JSON object"),
+        (["download", finished_job.id, "-o", str(not_a_dir / "run.h5")], "plain-file"),
+        (["status", "--token-file", str(tmp_path / "no-token")], "cannot read token file"),
+    ]
+    for args, expected in runs:
+        result = run_cli([*args, "--url", daemon.url])
+        assert result.returncode == 2, (args, result.stderr)
+        assert expected in result.stderr and result.stderr.count("\n") == 1, (args, result.stderr)
+
+
+def test_plot_of_an_unknown_id_says_what_was_looked_for(daemon) -> None:
+    result = run_cli(["plot", "nosuchthing", "--url", daemon.url])
+    assert result.returncode == 4
+    assert "neither a job, a sweep nor a trajectory file" in result.stderr
+    assert result.stderr.count("\n") == 1

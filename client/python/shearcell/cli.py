@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from pathlib import Path
-from typing import Any, Callable, Dict, Mapping, Optional, Sequence
+from typing import Any, Callable, Dict, Mapping, NoReturn, Optional, Sequence
 
 from . import __version__
 from .client import DEFAULT_URL, Client, tag_filter
@@ -26,7 +27,7 @@ __all__ = ["main", "build_parser", "EXIT_CODES"]
 # Exit codes, most specific first (documented in README.md).
 EXIT_OK = 0
 EXIT_JOB_FAILED = 1        # a waited-for job (or sweep job) ended failed or cancelled
-EXIT_USAGE = 2             # bad arguments, unreadable local file (argparse uses 2 too)
+EXIT_USAGE = 2             # bad arguments, unreadable or unwritable local file
 EXIT_CONNECTION = 3        # the daemon could not be reached
 EXIT_NOT_FOUND = 4
 EXIT_CONFLICT = 5
@@ -35,6 +36,7 @@ EXIT_AUTH = 7              # 401, 403
 EXIT_UNAVAILABLE = 8       # 503
 EXIT_SERVER = 9            # 5xx, unintelligible answers
 EXIT_MISSING_DEPENDENCY = 10
+EXIT_INTERRUPTED = 130     # Ctrl-C (128 + SIGINT, as shells report it)
 
 EXIT_CODES = [
     (errors.JobFailed, EXIT_JOB_FAILED),
@@ -58,9 +60,16 @@ def _exit_code(exc: errors.ShearcellError) -> int:
 
 # --- argument parsing ------------------------------------------------------------------------
 
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a bad command line in one line, like every other failure."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_USAGE, f"shearcell: error: {message} (see: {self.prog} --help)\n")
+
+
 def _connection_options() -> argparse.ArgumentParser:
     """--url/--token on every subcommand (SUPPRESS so main-level values are not overwritten)."""
-    common = argparse.ArgumentParser(add_help=False)
+    common = _Parser(add_help=False)
     group = common.add_argument_group("connection")
     group.add_argument("--url", default=argparse.SUPPRESS,
                        help=f"daemon base URL (default: $SHEARCELL_URL, else {DEFAULT_URL})")
@@ -68,7 +77,7 @@ def _connection_options() -> argparse.ArgumentParser:
                        help="bearer token (default: $SHEARCELL_TOKEN)")
     group.add_argument("--token-file", default=argparse.SUPPRESS, metavar="FILE",
                        help="read the bearer token from FILE (the daemon's --token-file)")
-    group.add_argument("--timeout", type=float, default=argparse.SUPPRESS,
+    group.add_argument("--timeout", type=_positive_seconds, default=argparse.SUPPRESS,
                        help="socket timeout of one request in seconds (default 30)")
     return common
 
@@ -82,22 +91,36 @@ def _tag(text: str) -> tuple:
     return key, value
 
 
-def _json_scalar(text: str) -> Any:
-    """Sweep values as JSON (0.5, true, "x"); bare words stay strings."""
+def _positive_seconds(text: str) -> float:
     try:
-        return json.loads(text)
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"a timeout is a positive number of seconds, got {text!r}")
+    return value
+
+
+def _json_scalar(text: str) -> Any:
+    """Sweep values as JSON (0.5, true, "x"); bare words stay strings. NaN and Infinity
+    are refused: JSON has no such numbers."""
+    try:
+        value = json.loads(text)
     except ValueError:
         return text
+    if isinstance(value, float) and not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
     common = _connection_options()
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="python3 -m shearcell", parents=[common],
         description="Client of the shearcell DEM shear simulation service (shearcelld).",
         epilog="Exit codes: 0 ok, 1 job failed/cancelled, 2 usage, 3 daemon unreachable, 4 not found, "
                "5 conflict, 6 invalid input, 7 unauthorized, 8 unavailable, 9 server error, "
-               "10 missing optional module.",
+               "10 missing optional module, 130 interrupted.",
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
@@ -163,7 +186,10 @@ def _client(args: argparse.Namespace) -> Client:
             token = Path(token_file).read_text().strip()
         except OSError as exc:
             raise errors.ShearcellError(f"cannot read token file {token_file}: {exc.strerror or exc}") from exc
-    return Client(getattr(args, "url", None), token=token, timeout=getattr(args, "timeout", 30.0))
+    try:
+        return Client(getattr(args, "url", None), token=token, timeout=getattr(args, "timeout", 30.0))
+    except ValueError as exc:  # a --url / $SHEARCELL_URL that is not an http(s) URL
+        raise errors.ShearcellError(str(exc)) from exc
 
 
 # --- output helpers -------------------------------------------------------------------------
@@ -436,7 +462,12 @@ def _plot(args: argparse.Namespace) -> int:
         try:
             job = client.get_job(args.target)
         except errors.NotFound:
-            written = plots.plot_sweep_result(client.get_sweep(args.target), args.out)
+            try:
+                sweep = client.get_sweep(args.target)
+            except errors.NotFound as exc:
+                raise errors.NotFound(f"{args.target} is neither a job, a sweep nor a trajectory file",
+                                      status=404) from exc
+            written = plots.plot_sweep_result(sweep, args.out)
         else:
             if job.state not in TERMINAL_STATES:
                 raise errors.Conflict(f"job {job.id} is {job.state}; plot it when it has finished", status=409)
@@ -474,10 +505,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return EXIT_CONNECTION
     except KeyboardInterrupt:
         print("shearcell: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         try:
             sys.stdout.close()
         except OSError:
             pass
         return EXIT_OK
+    except OSError as exc:  # a local file or directory (download -o, plot --out)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"shearcell: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return EXIT_USAGE

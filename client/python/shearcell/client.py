@@ -33,12 +33,17 @@ def load_scene(scene: SceneLike) -> Tuple[Dict[str, Any], Optional[bytes]]:
     except OSError as exc:
         raise ShearcellError(f"cannot read scene file {path}: {exc.strerror or exc}") from exc
     try:
-        parsed = json.loads(raw.decode("utf-8"))
+        parsed = json.loads(raw.decode("utf-8"), parse_constant=_reject_constant)
     except (UnicodeDecodeError, ValueError) as exc:
         raise ShearcellError(f"scene file {path} is not valid JSON: {exc}") from exc
     if not isinstance(parsed, dict):
         raise ShearcellError(f"scene file {path} must hold a JSON object")
     return parsed, raw
+
+
+def _reject_constant(name: str) -> Any:
+    """Python's json accepts NaN and Infinity; JSON (and the daemon) does not."""
+    raise ValueError(f"{name} is not a JSON number")
 
 
 def tag_filter(tag: Union[str, Tuple[str, str], None]) -> Optional[str]:

@@ -65,9 +65,9 @@ class ShearcellError(Exception):
 
     def __str__(self) -> str:
         text = self.message
-        if self.errors:
-            text += "".join(f"\n  {p or '/'}: {d}" for p, d in self.errors)
-        return text
+        # An item without a pointer that only repeats the message adds nothing.
+        items = [(p, d) for p, d in self.errors if p or d not in text]
+        return text + "".join(f"\n  {p or '/'}: {d}" for p, d in items)
 
 
 class ConnectionFailed(ShearcellError):

@@ -79,12 +79,16 @@ class Transport:
         if "://" not in base_url:
             base_url = "http://" + base_url
         parts = urllib.parse.urlsplit(base_url)
-        if parts.scheme not in ("http", "https") or not parts.hostname:
-            raise ValueError(f"not an http(s) URL: {base_url!r}")
+        try:
+            port = parts.port
+        except ValueError:  # "host:abc", or a port above 65535
+            port = -1
+        if parts.scheme not in ("http", "https") or not parts.hostname or port == -1:
+            raise ValueError(f"not an http(s) URL: {base_url!r} (expected e.g. http://127.0.0.1:8080)")
         self.base_url = base_url.rstrip("/")
         self._scheme = parts.scheme
         self._host = parts.hostname
-        self._port = parts.port or (443 if parts.scheme == "https" else 80)
+        self._port = port or (443 if parts.scheme == "https" else 80)
         self._prefix = parts.path.rstrip("/")
         self.token = token
         self.timeout = timeout
