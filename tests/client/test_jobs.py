@@ -17,7 +17,7 @@ def test_submit_returns_a_job_that_waits_to_success(finished_job: shearcell.Job)
     assert doc["id"] == finished_job.id
     assert doc["state"] == "succeeded"
     assert finished_job.tags.get("suite") == "client"
-    assert finished_job.progress.get("strain", 0.05) == pytest.approx(0.05, rel=0.2)
+    assert finished_job.progress["strain"] == pytest.approx(0.05, rel=0.2)
 
 
 def test_submit_from_a_file_sends_the_scene(client: shearcell.Client, tmp_path) -> None:
@@ -27,7 +27,9 @@ def test_submit_from_a_file_sends_the_scene(client: shearcell.Client, tmp_path) 
     path.write_text(json.dumps(small_scene(0.01), indent=2))
     job = client.submit(path)
     assert job.document.get("state") in {"queued", "running", "succeeded"}
-    assert job.wait(progress=False, timeout=120)["state"] == "succeeded"
+    doc = job.wait(progress=False, timeout=120)
+    assert doc["state"] == "succeeded"
+    assert doc["scene"]["protocol"][1]["strain"] == 0.01, "the job runs the file's scene"
 
 
 def test_idempotency_key_returns_the_original_job(client: shearcell.Client) -> None:
@@ -46,6 +48,7 @@ def test_jobs_listing_filters_by_tag_and_follows_pages(client: shearcell.Client,
     assert finished_job.id in everything
     assert len(everything) == len(set(everything)), "a page repeated a job"
     succeeded = list(client.jobs(state="succeeded"))
+    assert finished_job.id in [j.id for j in succeeded]
     assert all(j.state == "succeeded" for j in succeeded)
 
 
@@ -144,7 +147,7 @@ def test_analysis_and_log(finished_job: shearcell.Job) -> None:
     analysis = finished_job.analysis()
     assert isinstance(analysis, dict) and analysis
     text = finished_job.log()
-    assert isinstance(text, str)
+    assert "running" in text, "the log of a finished job says that it ran"
 
 
 def test_sweep_runs_one_job_per_value_and_seed(client: shearcell.Client) -> None:
