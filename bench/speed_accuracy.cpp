@@ -56,21 +56,23 @@ struct ImpactResult {
   double dt = 0, duration = 0, max_overlap = 0, restitution = 0;
 };
 
+/// The first contact of the pair: its start and end (overlap crossing zero, interpolated
+/// between steps) and its largest overlap.
 class OverlapTrace : public RunObserver {
  public:
   void on_frame(const Frame& f) override {
     const DiscState& d = f.discs;
     const double h = d.radius[0] + d.radius[1] - std::hypot(d.x[1] - d.x[0], d.y[1] - d.y[0]);
-    if (!t.empty() && h_prev <= 0 && h > 0)
-      start = t.back() + (f.time - t.back()) * h_prev / (h_prev - h);
-    if (!t.empty() && h_prev > 0 && h <= 0 && start >= 0 && end < 0)
-      end = t.back() + (f.time - t.back()) * h_prev / (h_prev - h);
+    const double crossing = t_prev + (f.time - t_prev) * h_prev / (h_prev - h);
+    if (seen && start < 0 && h_prev <= 0 && h > 0) start = crossing;
+    if (seen && start >= 0 && end < 0 && h_prev > 0 && h <= 0) end = crossing;
     max_h = std::max(max_h, h);
-    t.push_back(f.time);
+    seen = true;
+    t_prev = f.time;
     h_prev = h;
   }
-  std::vector<double> t;
-  double h_prev = 0, max_h = 0, start = -1, end = -1;
+  bool seen = false;
+  double t_prev = 0, h_prev = 0, max_h = 0, start = -1, end = -1;
 };
 
 ImpactResult impact(const Scene& base, double fraction) {

@@ -16,13 +16,12 @@ int this_thread_nice() {
   return errno == 0 ? nice : 0;
 }
 
-int deprioritize_this_thread(int increment, const char* name) {
+void deprioritize_this_thread(int increment, const char* name) {
   pthread_setname_np(pthread_self(), name);
-  const int before = this_thread_nice();
-  if (increment <= 0) return before;
+  if (increment <= 0) return;
   // Raising one's own nice value needs no privilege; failure leaves the thread as it was.
-  setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), std::min(19, before + increment));
-  return this_thread_nice();
+  setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()),
+              std::min(19, this_thread_nice() + increment));
 }
 
 }  // namespace shearcell::server

@@ -6,10 +6,9 @@
 
 namespace shearcell::server {
 
-/// Raises the calling thread's nice value by `increment` (capped at 19) and names it `name`
-/// (at most 15 characters, shown by top -H and ps -L). Returns the thread's nice value after
-/// the change; an increment of 0 leaves the priority alone.
-int deprioritize_this_thread(int increment, const char* name);
+/// Raises the calling thread's nice value by `increment` (capped at 19; 0 leaves it alone)
+/// and names it `name` (at most 15 characters, shown by top -H and ps -L).
+void deprioritize_this_thread(int increment, const char* name);
 
 /// The calling thread's nice value.
 int this_thread_nice();
