@@ -254,7 +254,7 @@ std::shared_ptr<Job> JobManager::create(PreparedScene prepared,
   job->created_at = rfc3339_now();
   job->created_unix = now_unix();
   store_.create(*job);
-  job->events.append("state", {{"state", "queued"}}, true);
+  append_event(*job, "state", {{"state", "queued"}}, true);
   append_log(*job, "queued");
   {
     std::lock_guard lock(mutex_);
@@ -332,14 +332,18 @@ void JobManager::transition_locked(Job& job, JobState to, nlohmann::json extra) 
   nlohmann::json data = {{"state", to_string(to)}};
   if (extra.is_object())
     for (auto& [k, v] : extra.items()) data[k] = v;
-  job.events.append("state", data, true);
-  metrics_.count_events();
+  append_event(job, "state", std::move(data), true);
   if (is_terminal(to)) {
-    job.events.append("end", {{"state", to_string(to)}}, true);
+    append_event(job, "end", {{"state", to_string(to)}}, true);
     metrics_.count_finished(to_string(to));
   }
   append_log(job, std::string("state ") + to_string(to));
   DaemonLog::write(LogLevel::info, "job_state", {{"job", job.id}, {"state", to_string(to)}});
+}
+
+void JobManager::append_event(Job& job, const std::string& type, nlohmann::json data, bool sync) {
+  job.events.append(type, std::move(data), sync);
+  metrics_.count_events();
 }
 
 void JobManager::append_log(Job& job, const std::string& line) {
@@ -461,7 +465,7 @@ void JobManager::recover() {
         break;
       default:
         if (!job->events.has_end())
-          job->events.append("end", {{"state", to_string(job->state)}}, true);
+          append_event(*job, "end", {{"state", to_string(job->state)}}, true);
         break;
     }
   }
@@ -474,11 +478,11 @@ void JobManager::recover() {
       ++job->resumes;
       job->interrupted = false;
       store_.save_status(*job);
-      job->events.append("state",
-                         {{"state", "running"},
-                          {"resumed", true},
-                          {"reason", "daemon restart: continuing from the last checkpoint"}},
-                         true);
+      append_event(*job, "state",
+                   {{"state", "running"},
+                    {"resumed", true},
+                    {"reason", "daemon restart: continuing from the last checkpoint"}},
+                   true);
       append_log(*job, "daemon restarted: resuming");
     }
     metrics_.count_resumed();
@@ -530,25 +534,22 @@ void JobManager::on_progress(const std::string& id, const nlohmann::json& progre
   const auto now = std::chrono::steady_clock::now();
   if (now - job->last_progress_event >= std::chrono::seconds(1)) {
     job->last_progress_event = now;
-    job->events.append("progress", progress);
-    metrics_.count_events();
+    append_event(*job, "progress", progress);
   }
 }
 
 void JobManager::on_observables(const std::string& id, const nlohmann::json& record) {
   auto job = find(id);
   if (!job) return;
-  job->events.append("observables", record);
+  append_event(*job, "observables", record);
   metrics_.count_observables();
-  metrics_.count_events();
 }
 
 void JobManager::on_log(const std::string& id, const std::string& line) {
   auto job = find(id);
   if (!job) return;
   append_log(*job, line);
-  job->events.append("log", {{"message", line}});
-  metrics_.count_events();
+  append_event(*job, "log", {{"message", line}});
 }
 
 void JobManager::on_finished(const std::string& id, const RunOutcome& outcome) {
@@ -565,10 +566,10 @@ void JobManager::on_finished(const std::string& id, const RunOutcome& outcome) {
     store_.save_status(*job);
     append_log(*job, "interrupted by shutdown at step " + std::to_string(outcome.cursor.step) +
                          "; resumes on the next start");
-    job->events.append("log",
-                       {{"message", "interrupted by daemon shutdown; resumes on the next start"},
-                        {"step", outcome.cursor.step}},
-                       true);
+    append_event(*job, "log",
+                 {{"message", "interrupted by daemon shutdown; resumes on the next start"},
+                  {"step", outcome.cursor.step}},
+                 true);
     return;
   }
   if (job->progress.is_object() && outcome.kind == RunOutcome::Kind::succeeded) {

@@ -108,6 +108,12 @@ TEST_F(JobsApi, JobRunsToSuccessWithEveryView) {
   }
   EXPECT_EQ(last_type, "end");
   EXPECT_EQ(expected - 1, job["last_seq"].get<std::int64_t>());
+  // The only job: every one of its events is counted, the end event too.
+  auto m = client()->Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_NE(m->body.find("\nshearcell_events_total " + std::to_string(expected - 1) + "\n"),
+            std::string::npos)
+      << m->body;
 }
 
 TEST_F(JobsApi, SseResumesAfterLastEventId) {

@@ -88,6 +88,8 @@ class JobManager : public JobListener {
  private:
   JobSpec spec_for(const Job& job) const;
   void transition_locked(Job& job, JobState to, nlohmann::json extra = {});
+  /// Every event goes through here, so shearcell_events_total counts them all.
+  void append_event(Job& job, const std::string& type, nlohmann::json data, bool sync = false);
   void append_log(Job& job, const std::string& line);
 
   const ServerConfig& config_;
