@@ -130,8 +130,13 @@ PY
     done
   done
   # Let the compressions start and the streams connect.
+  local waited=0
   until curl -s "http://127.0.0.1:$PORT/metrics" | grep -q "^shearcell_workers_busy $(nproc)"; do
     sleep 0.1
+    if ((++waited > 600)); then
+      echo "service_overhead: the workers did not all start within 60 s; see $WORK/err" >&2
+      exit 1
+    fi
   done
   sleep 1
   echo "   ${*:-defaults}: $(curl -s "http://127.0.0.1:$PORT/metrics" | grep -E '^shearcell_(workers_busy|streams_active) ' | tr '\n' ' ')"
