@@ -134,7 +134,8 @@ PY
   until curl -s "http://127.0.0.1:$PORT/metrics" | grep -q "^shearcell_workers_busy $(nproc)"; do
     sleep 0.1
     if ((++waited > 600)); then
-      echo "service_overhead: the workers did not all start within 60 s; see $WORK/err" >&2
+      echo "service_overhead: the workers did not all start within 60 s; daemon log:" >&2
+      cat "$WORK/err" >&2
       exit 1
     fi
   done
