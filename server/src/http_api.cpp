@@ -102,13 +102,14 @@ void drain_body(const Request& req, const httplib::ContentReader& reader) {
 
 // Reads the body itself (content reader) so that a form content type is not parsed as a
 // form by the library (which refuses such bodies beyond 8 KiB), then parses JSON.
+// `what` names the expected document in the messages ("a scene", "a sweep").
 bool read_json_body(const Request& req, Response& res, const httplib::ContentReader& reader,
-                    std::size_t max_bytes, nlohmann::json& doc) {
+                    std::size_t max_bytes, const std::string& what, nlohmann::json& doc) {
   const std::string type = media_type(req);
   if (type.rfind("multipart/", 0) == 0) {
     res.set_header("Connection", "close");
     send_problem(res, 415, "unsupported-media-type",
-                 "multipart bodies are not accepted; send the scene as application/json");
+                 "multipart bodies are not accepted; send " + what + " as application/json");
     return false;
   }
   std::string body;
@@ -145,7 +146,7 @@ bool read_json_body(const Request& req, Response& res, const httplib::ContentRea
   if (body.find_first_not_of(" \t\r\n") == std::string::npos) {
     send_problem(res, json_type ? 400 : 415,
                  json_type ? "malformed-json" : "unsupported-media-type",
-                 "the body is empty; send a scene as JSON");
+                 "the body is empty; send " + what + " as application/json");
     return false;
   }
   if (nesting_depth(body) > kMaxJsonDepth) {
@@ -161,8 +162,8 @@ bool read_json_body(const Request& req, Response& res, const httplib::ContentRea
     } else {
       // A form body (curl -d) is read as JSON when it parses as JSON; this one does not.
       send_problem(res, 415, "unsupported-media-type",
-                   "the body is not JSON (" + std::string(e.what()) +
-                       "); send the scene with Content-Type: application/json (curl --json)");
+                   "the body is not JSON (" + std::string(e.what()) + "); send " + what +
+                       " with Content-Type: application/json (curl --json)");
     }
     return false;
   }
@@ -253,9 +254,18 @@ void HttpApi::install(httplib::Server& server) {
           {{"method", req.method}, {"path", req.path}, {"status", res.status}, {"seconds", s}});
   });
   // Runs for every status >= 400, including ours: only fill bodies nobody has set.
-  server.set_error_handler([](const Request&, Response& res) {
+  server.set_error_handler([](const Request& req, Response& res) {
     if (!res.body.empty() || res.has_header("Content-Type")) return;
-    Problem::for_status(res.status).send(res);
+    Problem p = Problem::for_status(res.status);
+    // The library refuses a method it does not know (FOO, or lower case) with a bare 400.
+    static const std::vector<std::string> known{"GET",     "HEAD",    "POST",  "PUT",  "DELETE",
+                                                "CONNECT", "OPTIONS", "TRACE", "PATCH"};
+    if (res.status == 400 && !req.method.empty() &&
+        std::find(known.begin(), known.end(), req.method) == known.end())
+      p.detail = "'" + req.method.substr(0, 32) +
+                 "' is not an HTTP method; this API takes GET, POST and DELETE (methods are "
+                 "case-sensitive)";
+    p.send(res);
   });
   server.set_exception_handler([](const Request& req, Response& res, std::exception_ptr ep) {
     std::string what = "unknown exception";
@@ -300,6 +310,7 @@ void HttpApi::install(httplib::Server& server) {
     if (allow.find("DELETE") == std::string::npos) server.Delete(pattern, refuse);
     server.Put(pattern, refuse_body);
     server.Patch(pattern, refuse_body);
+    server.Options(pattern, refuse);
   }
 
   // ---- service ---------------------------------------------------------------------------
@@ -356,7 +367,8 @@ void HttpApi::install(httplib::Server& server) {
   server.Post("/v1/jobs",
               [this](const Request& req, Response& res, const httplib::ContentReader& reader) {
                 nlohmann::json doc;
-                if (!read_json_body(req, res, reader, config_.max_body_bytes, doc)) return;
+                if (!read_json_body(req, res, reader, config_.max_body_bytes, "a scene", doc))
+                  return;
                 send_result(res, jobs_.submit(doc, req.get_header_value("Idempotency-Key")));
               });
   server.Get("/v1/jobs", [this](const Request& req, Response& res) {
@@ -574,7 +586,9 @@ void HttpApi::install(httplib::Server& server) {
   server.Post("/v1/sweeps",
               [this](const Request& req, Response& res, const httplib::ContentReader& reader) {
                 nlohmann::json doc;
-                if (!read_json_body(req, res, reader, config_.max_body_bytes, doc)) return;
+                if (!read_json_body(req, res, reader, config_.max_body_bytes,
+                                    "a sweep {scene, parameter, values}", doc))
+                  return;
                 send_result(res, sweeps_.create(doc));
               });
   server.Get(R"(/v1/sweeps/([^/]+))", [this](const Request& req, Response& res) {

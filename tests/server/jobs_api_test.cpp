@@ -33,6 +33,18 @@ TEST_F(JobsApi, ServiceEndpointsAnswer) {
   expect_problem(client()->Delete("/v1/jobs"), 405, "method-not-allowed");
   expect_problem(client()->Get("/v1/jobs/j00000000000000000000/cancel"), 405, "method-not-allowed");
   expect_problem(client()->Post("/v1/jobs/j00000000000000000000/log"), 405, "method-not-allowed");
+  httplib::Request options;
+  options.method = "OPTIONS";
+  options.path = "/v1/jobs";
+  auto o = client()->send(options);
+  expect_problem(o, 405, "method-not-allowed");
+  EXPECT_EQ(o->get_header_value("Allow"), "GET, POST");
+  // A method the library does not know: 400, and the body says which.
+  httplib::Request foo;
+  foo.method = "FOO";
+  foo.path = "/v1/jobs";
+  const json f = expect_problem(client()->send(foo), 400, "bad-request");
+  EXPECT_NE(f.value("detail", "").find("'FOO' is not an HTTP method"), std::string::npos) << f;
   EXPECT_EQ(get_json("/healthz").value("status", ""), "ok");
 }
 
