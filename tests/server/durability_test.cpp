@@ -168,12 +168,6 @@ TEST_F(Durability, SecondDaemonOnTheSameDataDirOrPortIsRefused) {
   std::filesystem::remove_all(same_port.data_dir);
 }
 
-}  // namespace
-}  // namespace shearcell::server::test
-
-namespace shearcell::server::test {
-namespace {
-
 TEST_F(Durability, MaxDiskFailsAJobBeforeItStarts) {
   config.max_disk = 1;  // any store is above one byte
   start();
