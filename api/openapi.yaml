@@ -502,11 +502,13 @@ components:
       additionalProperties: false
       properties:
         scene: {$ref: "#/components/schemas/Scene"}
-        tags:
-          type: object
-          maxProperties: 32
-          propertyNames: {pattern: "^[A-Za-z0-9_.-]{1,64}$"}
-          additionalProperties: {type: string, maxLength: 256}
+        tags: {$ref: "#/components/schemas/Tags"}
+    Tags:
+      description: Labels to filter by (`?tag=KEY:VALUE`); a sweep passes its tags to its jobs.
+      type: object
+      maxProperties: 32
+      propertyNames: {pattern: "^[A-Za-z0-9_.-]{1,64}$"}
+      additionalProperties: {type: string, maxLength: 256}
     Progress:
       type: [object, "null"]
       properties:
@@ -601,7 +603,7 @@ components:
         values: {type: array, minItems: 1, maxItems: 100}
         seeds: {type: array, minItems: 1, maxItems: 32, items: {type: integer, minimum: 0}}
         fit: {type: string, enum: [saturating_exponential, none], default: none}
-        tags: {type: object, additionalProperties: {type: string}}
+        tags: {$ref: "#/components/schemas/Tags"}
     Sweep:
       type: object
       required: [id, state, jobs, table, fit]
