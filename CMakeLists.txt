@@ -9,6 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Rebuilds in several checkouts share compiled objects when ccache is installed.
+find_program(SHEARCELL_CCACHE ccache)
+if(SHEARCELL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SHEARCELL_CCACHE})
+endif()
 
 option(SHEARCELL_WERROR "Treat warnings as errors" OFF)
 option(SHEARCELL_WITH_SERVER "Build shearcelld and its tests" ON)
