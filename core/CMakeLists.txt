@@ -4,6 +4,12 @@ add_library(shearcell_core STATIC ${SHEARCELL_CORE_SOURCES})
 target_include_directories(shearcell_core PUBLIC include PRIVATE src)
 target_link_libraries(shearcell_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE shearcell_warnings)
 
+# The version string, generated at configure time into its own small library.
+configure_file(version/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+add_library(shearcell_version STATIC ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp)
+target_include_directories(shearcell_version PUBLIC include)
+target_link_libraries(shearcell_core PUBLIC shearcell_version)
+
 add_subdirectory(json)      # scene codec (nlohmann-json)
 add_subdirectory(analysis)  # critical state, distributions, fits
 add_subdirectory(io)        # trajectories, checkpoints, the run recorder (HDF5)

@@ -8,10 +8,7 @@
 #include "commands.h"
 #include "exit_code.h"
 #include "shearcell/io/trajectory_writer.h"
-
-#ifndef SHEARCELL_VERSION_STRING
-#define SHEARCELL_VERSION_STRING "unknown"
-#endif
+#include "shearcell/version.h"
 
 namespace {
 
@@ -46,7 +43,7 @@ int main(int argc, char** argv) {
     return exit_ok;
   }
   if (command == "--version") {
-    std::printf("shearcell %s\n", SHEARCELL_VERSION_STRING);
+    std::printf("shearcell %s\n", shearcell::version_string());
     return exit_ok;
   }
   const char* usage = command == "run"        ? run_usage

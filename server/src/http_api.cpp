@@ -14,10 +14,7 @@
 #include "shearcell/analysis/run_analysis.h"
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/id_generator.h"
-
-#ifndef SHEARCELL_VERSION_STRING
-#define SHEARCELL_VERSION_STRING "unknown"
-#endif
+#include "shearcell/version.h"
 
 namespace shearcell::server {
 namespace {
@@ -333,10 +330,10 @@ void HttpApi::install(httplib::Server& server) {
     const MetricGauges g = gauges_();
     send_json(res, 200,
               {{"service", "shearcelld"},
-               {"version", SHEARCELL_VERSION_STRING},
+               {"version", shearcell::version_string()},
                {"api_version", "v1"},
                {"versions",
-                {{"shearcell", SHEARCELL_VERSION_STRING},
+                {{"shearcell", shearcell::version_string()},
                  {"cpp_httplib", CPPHTTPLIB_VERSION},
                  {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                                        std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +

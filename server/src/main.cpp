@@ -9,10 +9,7 @@
 
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/service.h"
-
-#ifndef SHEARCELL_VERSION_STRING
-#define SHEARCELL_VERSION_STRING "unknown"
-#endif
+#include "shearcell/version.h"
 
 int main(int argc, char** argv) {
   using namespace shearcell::server;
@@ -46,7 +43,7 @@ int main(int argc, char** argv) {
       {"event", "listening"},         {"bind", c.bind},
       {"port", service.port()},       {"data_dir", c.data_dir},
       {"workers", c.workers},         {"threads_per_job", c.threads_per_job},
-      {"worker_nice", c.worker_nice}, {"version", SHEARCELL_VERSION_STRING}};
+      {"worker_nice", c.worker_nice}, {"version", shearcell::version_string()}};
   std::fprintf(stderr, "%s\n", line.dump().c_str());
   std::fflush(stderr);
   int sig = 0;

@@ -8,10 +8,7 @@
 #include "h5_file.h"
 #include "h5_location.h"
 #include "shearcell/io/trajectory_writer.h"
-
-#ifndef SHEARCELL_VERSION_STRING
-#define SHEARCELL_VERSION_STRING "unknown"
-#endif
+#include "shearcell/version.h"
 
 namespace shearcell::io {
 namespace {
@@ -122,7 +119,7 @@ void write_contents(H5File& file, const Snapshot& s, const std::string& scene_js
   H5Location root(file.id(), ctx);
   root.set("shearcell_file", kMarker);
   root.set("format_version", kFormatVersion);
-  root.set("version", SHEARCELL_VERSION_STRING);
+  root.set("version", shearcell::version_string());
   root.set("scene", scene_json);
   root.set("dt", s.dt);
   root.set("t_c", s.t_c);

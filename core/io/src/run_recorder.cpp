@@ -5,11 +5,9 @@
 
 #include "shearcell/io/checkpoint_file.h"
 #include "shearcell/io/trajectory_writer.h"
+#include "shearcell/version.h"
 #include "trajectory_reader.h"
 
-#ifndef SHEARCELL_VERSION_STRING
-#define SHEARCELL_VERSION_STRING "unknown"
-#endif
 #ifndef SHEARCELL_BUILD_FLAGS
 #define SHEARCELL_BUILD_FLAGS ""
 #endif
@@ -121,7 +119,7 @@ void RunRecorder::on_start(const RunInfo& info) {
       h.info = info;
       h.fields = m.scene.output.fields;
       h.boundary = m.scene.boundary.type;
-      h.code_version = SHEARCELL_VERSION_STRING;
+      h.code_version = shearcell::version_string();
       h.build_flags = SHEARCELL_BUILD_FLAGS;
       h.box_fixed = box_is_fixed(m.scene);
       m.writer = std::make_unique<TrajectoryWriter>(path, h);
