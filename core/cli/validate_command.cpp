@@ -42,6 +42,7 @@ int validate_command(const std::vector<std::string>& args) {
     std::printf("  discs:        %lld (%lld free)\n", static_cast<long long>(info.disc_count),
                 static_cast<long long>(info.free_disc_count));
     std::printf("  stages:       %zu\n", file.scene().protocol.size());
+    for (const auto& w : info.warnings) std::printf("  warning:      %s\n", w.c_str());
   } catch (const io::IoError& e) {
     std::fprintf(stderr, "shearcell: %s\n", e.what());
     return exit_io;

@@ -26,7 +26,12 @@ LawParameters LawParameters::from(const ContactModel& model) {
   p.has_rolling = model.rolling.has_value();
   if (model.rolling) assign(p.rolling, *model.rolling);
   p.has_threshold = model.rotation_threshold.has_value();
-  if (model.rotation_threshold) p.mu_c = model.rotation_threshold->mu_c;
+  if (model.rotation_threshold) {
+    p.threshold = *model.rotation_threshold;
+    p.lever_r_ij = p.threshold.lever == ThresholdLever::R_ij;
+    p.normal_vector = p.threshold.force_sum == ThresholdForceSum::magnitude_of_sum;
+    p.rolling_apart = p.threshold.torque == ThresholdTorque::sliding_only && p.has_rolling;
+  }
   return p;
 }
 
@@ -40,6 +45,7 @@ struct PairOutcome {
   double f_n = 0, f_t = 0, tau_roll = 0;
   double dx = 0, dy = 0;  ///< r_i - r_j, image-corrected
   double nx = 0, ny = 0;
+  double r_ij = 0;
   double overlap_ratio = 0;  ///< h / R_ij
   bool sliding = false;
 };
@@ -111,6 +117,7 @@ struct PairKernel {
     out.dy = dy;
     out.nx = nx;
     out.ny = ny;
+    out.r_ij = r_ij;
     return out;
   }
 };
@@ -143,11 +150,28 @@ struct VirialSum {
   }
 };
 
-void reset_forces(DiscState& d) {
+void reset_forces(DiscState& d, const LawParameters& params) {
   std::fill(d.fx.begin(), d.fx.end(), 0.0);
   std::fill(d.fy.begin(), d.fy.end(), 0.0);
   std::fill(d.torque.begin(), d.torque.end(), 0.0);
   std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
+  if (params.normal_vector) {
+    d.normal_vector_x.assign(d.size(), 0.0);
+    d.normal_vector_y.assign(d.size(), 0.0);
+  }
+  if (params.rolling_apart) d.rolling_torque.assign(d.size(), 0.0);
+}
+
+/// The threshold's sums of one contact on i (sign +1) or on j (sign -1, the opposite force).
+void add_threshold_sums(DiscState& d, const LawParameters& params, std::size_t disc, double sign,
+                        double f_n, double nx, double ny, double r_ij, double tau_roll) {
+  const double weighted = params.lever_r_ij ? r_ij * f_n : f_n;
+  d.normal_sum[disc] += weighted;
+  if (params.normal_vector) {
+    d.normal_vector_x[disc] += sign * weighted * nx;
+    d.normal_vector_y[disc] += sign * weighted * ny;
+  }
+  if (params.rolling_apart) d.rolling_torque[disc] += sign * tau_roll;
 }
 
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
@@ -156,7 +180,7 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   const PairKernel<Normal, Tangential, Rolling> kernel{
       normal_law<Normal>(params), params, d, list, geom, dt};
   const std::size_t n = d.size();
-  reset_forces(d);
+  reset_forces(d, params);
   tally.clear();  // every sum starts afresh; the per-contact buffers keep their capacity
   if constexpr (Mode == PassMode::record) tally.contacts_of.assign(n, 0);
   VirialSum virial;
@@ -170,8 +194,8 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     d.fy[i] += o.fy;
     d.fx[j] -= o.fx;
     d.fy[j] -= o.fy;
-    d.normal_sum[i] += o.f_n;
-    d.normal_sum[j] += o.f_n;
+    add_threshold_sums(d, params, i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+    add_threshold_sums(d, params, j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
     if constexpr (Tangential::enabled || Rolling::enabled) {
       d.torque[i] += o.torque_i;
       d.torque[j] += o.torque_j;
@@ -228,24 +252,35 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     auto& r = ratio[static_cast<std::size_t>(t)];
     for (std::size_t k = begin; k < end; ++k) {
       const PairOutcome o = kernel(k);
-      outcome[k] = {o.touching, o.fx, o.fy, o.torque_i, o.torque_j, o.f_n, o.dx, o.dy};
+      outcome[k] = {o.touching, o.fx, o.fy, o.torque_i, o.torque_j, o.f_n,
+                    o.dx,       o.dy, o.nx, o.ny,       o.r_ij,     o.tau_roll};
       if (o.touching && o.overlap_ratio > r) {
         r = o.overlap_ratio;
         worst[static_cast<std::size_t>(t)] = k;
       }
     }
   });
+  if (params.normal_vector) {  // every entry is written below
+    d.normal_vector_x.resize(n);
+    d.normal_vector_y.resize(n);
+  }
+  if (params.rolling_apart) d.rolling_torque.resize(n);
   auto& part = tally.disc_virial;
   if constexpr (Mode != PassMode::forces) part.resize(4 * n);  // every entry is written below
   team.run([&](int t) {
     const auto [begin, end] = slice(n, t, parts);
     for (std::size_t i = begin; i < end; ++i) {
-      double fx = 0, fy = 0, tq = 0, ns = 0, w[4] = {0, 0, 0, 0};
+      double fx = 0, fy = 0, tq = 0, w[4] = {0, 0, 0, 0};
+      d.normal_sum[i] = 0;
+      if (params.normal_vector) d.normal_vector_x[i] = d.normal_vector_y[i] = 0;
+      if (params.rolling_apart) d.rolling_torque[i] = 0;
       for (auto s = list.disc_start_[i]; s < list.disc_start_[i + 1]; ++s) {
         const auto k = static_cast<std::size_t>(list.disc_pairs_[static_cast<std::size_t>(s)]);
         const PassTally::PairForces& o = outcome[k];
         if (!o.touching) continue;
-        if (static_cast<std::size_t>(list.first_[k]) == i) {
+        const bool first = static_cast<std::size_t>(list.first_[k]) == i;
+        add_threshold_sums(d, params, i, first ? 1.0 : -1.0, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+        if (first) {
           fx += o.fx;
           fy += o.fy;
           tq += o.torque_i;
@@ -260,12 +295,10 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
           fy -= o.fy;
           tq += o.torque_j;
         }
-        ns += o.f_n;
       }
       d.fx[i] = fx;
       d.fy[i] = fy;
       d.torque[i] = Tangential::enabled || Rolling::enabled ? tq : 0.0;
-      d.normal_sum[i] = ns;
       if constexpr (Mode != PassMode::forces) std::copy(w, w + 4, &part[4 * i]);
     }
   });

@@ -25,7 +25,11 @@ struct LawParameters {
   laws::Rolling rolling;
   NormalModel normal_model = NormalModel::hertz;
   bool has_tangential = false, has_rolling = false, has_threshold = false;
-  double mu_c = 0;
+  RotationThreshold threshold;  ///< mu_c and its reading, when has_threshold
+  /// What the threshold's reading needs the pass to sum besides S_i = sum |f_n|.
+  bool lever_r_ij = false;     ///< S_i sums R_ij |f_n| (lever R_ij)
+  bool normal_vector = false;  ///< also sum f_n n per disc (magnitude_of_sum)
+  bool rolling_apart = false;  ///< also sum the rolling torques per disc (sliding_only)
 
   static LawParameters from(const ContactModel& model);
   bool makes_torque() const { return has_tangential || has_rolling; }
@@ -52,7 +56,7 @@ struct PassTally {
   // scratch of the threaded pass
   struct PairForces {
     bool touching;
-    double fx, fy, torque_i, torque_j, f_n, dx, dy;
+    double fx, fy, torque_i, torque_j, f_n, dx, dy, nx, ny, r_ij, tau_roll;
   };
   std::vector<PairForces> pair_outcomes;
   std::vector<double> disc_virial;

@@ -1,5 +1,6 @@
 #include "measurement.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,6 +17,20 @@ double streaming_velocity(const CellState& cell, BoundaryType boundary, double y
     return gap > 0 ? cell.top_vx * (y - cell.bottom_y) / gap : 0.0;
   }
   return cell.shear_rate * (y - 0.5 * cell.ly);
+}
+
+namespace {
+
+/// Area of the disc (centre height yc, radius r) below the line y = c.
+double disc_area_below(double yc, double r, double c) {
+  const double u = std::clamp((c - yc) / r, -1.0, 1.0);
+  return r * r * (std::numbers::pi - std::acos(u) + u * std::sqrt(1 - u * u));
+}
+
+}  // namespace
+
+double bulk_band_margin(double wall_disc_radius, double mean_diameter) {
+  return wall_disc_radius + 2 * mean_diameter;
 }
 
 double coordination_without_rattlers(const DiscState& discs,
@@ -71,10 +86,14 @@ ObservableRecord measure_observables(const DiscState& d, const CellState& cell,
   ObservableRecord r;
   const double volume = cell_volume(cell, ctx.boundary);
   double kinetic[2][2] = {{0, 0}, {0, 0}};
-  double free_area = 0, translational = 0, rotational = 0, diameter_sum = 0;
+  double free_area = 0, translational = 0, rotational = 0, diameter_sum = 0, spin_sum = 0;
+  double wall_radius = 0;
   std::int64_t n_free = 0, blocked = 0;
   for (std::size_t i = 0; i < d.size(); ++i) {
-    if (d.kind[i] != DiscKind::free) continue;
+    if (d.kind[i] != DiscKind::free) {
+      wall_radius = std::max(wall_radius, d.radius[i]);
+      continue;
+    }
     ++n_free;
     const double ux = d.vx[i] - streaming_velocity(cell, ctx.boundary, d.y[i]);
     const double uy = d.vy[i];
@@ -83,6 +102,7 @@ ObservableRecord measure_observables(const DiscState& d, const CellState& cell,
     kinetic[1][1] += d.mass[i] * uy * uy;
     translational += 0.5 * d.mass[i] * (ux * ux + uy * uy);
     rotational += 0.5 * d.inertia[i] * d.omega[i] * d.omega[i];
+    spin_sum += std::abs(d.omega[i]);
     free_area += std::numbers::pi * d.radius[i] * d.radius[i];
     diameter_sum += 2 * d.radius[i];
     blocked += d.blocked[i];
@@ -102,10 +122,14 @@ ObservableRecord measure_observables(const DiscState& d, const CellState& cell,
   r.p = centre;
   r.q = radius;
   r.q_over_p = centre > 0 ? radius / centre : 0.0;
-  // Forward shear (top moving +x) makes sigma_xy negative in the compressive-positive
-  // convention; mu* is reported positive for it, like the wall's resistance.
-  const double syx_total = r.stress[1][0] + r.stress_kinetic[1][0];
-  r.mu_star_bulk = syy > 0 ? -syx_total / syy : 0.0;
+  // mu* from the bulk is sigma_xy / sigma_yy with sigma_xy = (1/V) sum f_x d_y: the
+  // component that balances the wall traction (physics.md). Forward shear (top moving +x)
+  // makes it negative in the compressive-positive convention; mu* is reported positive
+  // for it, like the wall's resistance.
+  const double sxy_total = r.stress[0][1] + r.stress_kinetic[0][1];
+  r.mu_star_bulk = syy > 0 ? -sxy_total / syy : 0.0;
+  // sigma_xy - sigma_yx = (1/V) sum_i T_i: nonzero where discs keep torques (walls, mu_c).
+  r.stress_antisymmetric = 0.5 * (r.stress[0][1] - r.stress[1][0]);
   if (ctx.boundary == BoundaryType::walls) {
     r.mu_star = cell.wall_fy > 0 ? -cell.wall_fx / cell.wall_fy : 0.0;
     r.wall_gap = cell.top_y - cell.bottom_y;
@@ -131,6 +155,22 @@ ObservableRecord measure_observables(const DiscState& d, const CellState& cell,
   r.coordination_free = double(2 * tally.free_free) / nf;
   r.coordination_no_rattlers = coordination_without_rattlers(d, tally.forces);
   r.solid_fraction = free_area / volume;
+  r.solid_fraction_bulk = r.solid_fraction;
+  if (ctx.boundary == BoundaryType::walls) {
+    // Grains only, in a band clear of the wall layers, so walls and Lees-Edwards compare.
+    const double margin = bulk_band_margin(
+        wall_radius, n_free > 0 ? diameter_sum / double(n_free) : ctx.mean_diameter);
+    const double low = cell.bottom_y + margin, high = cell.top_y - margin;
+    if (high > low) {
+      double inside = 0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        if (d.kind[i] != DiscKind::free) continue;
+        inside +=
+            disc_area_below(d.y[i], d.radius[i], high) - disc_area_below(d.y[i], d.radius[i], low);
+      }
+      r.solid_fraction_bulk = inside / (cell.lx * (high - low));
+    }
+  }
   r.void_ratio = r.solid_fraction > 0 ? 1 / r.solid_fraction - 1 : 0.0;
   const double shear_rate = ctx.boundary == BoundaryType::walls && r.wall_gap > 0
                                 ? cell.top_vx / r.wall_gap
@@ -141,6 +181,7 @@ ObservableRecord measure_observables(const DiscState& d, const CellState& cell,
       pressure > 0 ? mean_diameter * std::abs(shear_rate) * std::sqrt(ctx.density / pressure) : 0;
   r.kinetic_energy = translational;
   r.rotational_energy = rotational;
+  r.mean_abs_omega = spin_sum / nf;
   r.blocked_fraction = double(blocked) / nf;
   const auto contacts = tally.free_free + tally.free_wall;
   r.sliding_fraction =

@@ -27,6 +27,10 @@ double streaming_velocity(const CellState& cell, BoundaryType boundary, double y
 ObservableRecord measure_observables(const DiscState& discs, const CellState& cell,
                                      const PassTally& tally, const MeasureContext& context);
 
+/// Distance from a wall's centre line to the edge of the band solid_fraction_bulk is
+/// measured in: the wall discs' radius plus two mean grain diameters.
+double bulk_band_margin(double wall_disc_radius, double mean_diameter);
+
 /// Coordination after repeatedly removing free discs with fewer than two contacts.
 double coordination_without_rattlers(const DiscState& discs,
                                      const std::vector<ContactForce>& contacts);

@@ -97,6 +97,22 @@ Failure placement_failure(std::size_t disc) {
 
 }  // namespace
 
+namespace {
+
+/// Radii drawn from the grains' distribution for a row of touching discs at least `length`
+/// long (and of at least 4 discs).
+std::vector<double> touching_row(const RadiusSpec& spec, double length, RandomStream& random) {
+  std::vector<double> radii;
+  double sum = 0;
+  while (radii.size() < 4 || 2 * sum < length) {
+    radii.push_back(draw_radius(spec, random));
+    sum += radii.back();
+  }
+  return radii;
+}
+
+}  // namespace
+
 GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
   GeneratedPacking out;
   const auto& parts = scene.particles;
@@ -128,10 +144,24 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
 
   if (boundary.type == BoundaryType::walls) {
     const double mean_r = std::accumulate(radii.begin(), radii.end(), 0.0) / double(radii.size());
-    const double rw = boundary.wall_disc_radius.value_or(mean_r);
     const double lx_target = std::sqrt(area / (kWallsDesignSolidFraction * boundary.aspect_ratio));
-    const int wall_count = std::max(4, static_cast<int>(std::lround(lx_target / (2 * rw))));
-    const double lx = 2 * rw * wall_count;
+    std::vector<double> bottom_radii, top_radii;
+    if (boundary.wall_discs == WallDiscs::polydisperse) {
+      bottom_radii = touching_row(parts.radius, lx_target, random);
+      top_radii = touching_row(parts.radius, lx_target, random);
+      // Both rows close over the same period: the top row is scaled to the bottom's length.
+      const double scale = std::accumulate(bottom_radii.begin(), bottom_radii.end(), 0.0) /
+                           std::accumulate(top_radii.begin(), top_radii.end(), 0.0);
+      for (double& r : top_radii) r *= scale;
+    } else {
+      const double r = boundary.wall_disc_radius.value_or(mean_r);
+      const auto count = static_cast<std::size_t>(std::max(4L, std::lround(lx_target / (2 * r))));
+      bottom_radii.assign(count, r);
+      top_radii.assign(count, r);
+    }
+    const double lx = 2 * std::accumulate(bottom_radii.begin(), bottom_radii.end(), 0.0);
+    const double rw = std::max(*std::max_element(bottom_radii.begin(), bottom_radii.end()),
+                               *std::max_element(top_radii.begin(), top_radii.end()));
     const double gap = area / (nu0 * lx);  // free height between the wall discs' surfaces
     out.cell.lx = lx;
     out.cell.bottom_y = 0;
@@ -142,14 +172,16 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
     }
     for (std::size_t i = 0; i < radii.size(); ++i)
       out.discs.add(px[i], py[i], radii[i], density, DiscKind::free);
-    double top_mass = 0;
-    for (int k = 0; k < wall_count; ++k) {
-      out.discs.add((k + 0.5) * 2 * rw, out.cell.bottom_y, rw, density, DiscKind::bottom_wall);
+    double top_mass = 0, x = 0;
+    for (const double r : bottom_radii) {
+      out.discs.add(x + r, out.cell.bottom_y, r, density, DiscKind::bottom_wall);
+      x += 2 * r;
     }
-    for (int k = 0; k < wall_count; ++k) {
-      const double x0 = (k + 0.5) * 2 * rw;
-      const auto i = out.discs.add(x0, out.cell.top_y, rw, density, DiscKind::top_wall);
+    x = 0;
+    for (const double r : top_radii) {
+      const auto i = out.discs.add(x + r, out.cell.top_y, r, density, DiscKind::top_wall);
       top_mass += out.discs.mass[i];
+      x += 2 * r;
     }
     out.cell.top_mass = boundary.wall_mass.value_or(top_mass);
     return out;

@@ -86,4 +86,32 @@ const char* to_string(RunStatus s) {
   return "?";
 }
 
+const char* to_string(ThresholdForceSum v) {
+  return v == ThresholdForceSum::sum_of_magnitudes ? "sum_of_magnitudes" : "magnitude_of_sum";
+}
+
+const char* to_string(ThresholdTorque v) {
+  return v == ThresholdTorque::total ? "total" : "sliding_only";
+}
+
+const char* to_string(ThresholdLever v) {
+  return v == ThresholdLever::R_i ? "R_i" : "R_ij";
+}
+
+const char* to_string(ThresholdReset v) {
+  switch (v) {
+    case ThresholdReset::torque_and_omega:
+      return "torque_and_omega";
+    case ThresholdReset::omega_only:
+      return "omega_only";
+    case ThresholdReset::torque_only:
+      return "torque_only";
+  }
+  return "?";
+}
+
+const char* to_string(WallDiscs w) {
+  return w == WallDiscs::uniform ? "uniform" : "polydisperse";
+}
+
 }  // namespace shearcell

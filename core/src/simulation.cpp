@@ -139,8 +139,14 @@ struct Simulation::Impl {
   std::string describe_laws() const {
     auto one = [](const ContactModel& m) {
       const LawParameters p = LawParameters::from(m);
+      std::string reading;
+      if (p.has_threshold && !p.threshold.default_reading()) {
+        reading = std::string("(") + to_string(p.threshold.force_sum) + "," +
+                  to_string(p.threshold.torque) + "," + to_string(p.threshold.lever) + "," +
+                  to_string(p.threshold.reset) + ")";
+      }
       return std::string(to_string(p.normal_model)) + (p.has_tangential ? "+tangential" : "") +
-             (p.has_rolling ? "+rolling" : "") + (p.has_threshold ? "+threshold" : "");
+             (p.has_rolling ? "+rolling" : "") + (p.has_threshold ? "+threshold" + reading : "");
     };
     std::vector<std::string> per_stage;
     for (const auto& st : scene.protocol)
@@ -154,6 +160,21 @@ struct Simulation::Impl {
       text +=
           (k ? "; " : "") + std::string(to_string(scene.protocol[k].kind)) + ": " + per_stage[k];
     return text;
+  }
+
+  std::vector<std::string> scene_warnings() const {
+    std::vector<std::string> out;
+    const auto omega_only = [](const ContactModel& m) {
+      return m.rotation_threshold && m.rotation_threshold->reset == ThresholdReset::omega_only;
+    };
+    bool any = omega_only(scene.contact);
+    for (const auto& st : scene.protocol) any = any || (st.contact && omega_only(*st.contact));
+    if (any)
+      out.emplace_back(
+          "contact.rotation_threshold.reset = omega_only keeps the torque of a blocked disc, so "
+          "it spins up by about T dt / J each step: the threshold acts as a rotational viscosity "
+          "that changes with dt; check the result at a smaller integration.dt_fraction");
+    return out;
   }
 
   void finish_setup(bool fresh_start) {
@@ -180,6 +201,7 @@ struct Simulation::Impl {
     info.disc_count = static_cast<std::int64_t>(d.size());
     info.free_disc_count = n_free;
     info.contact_laws = describe_laws();
+    info.warnings = scene_warnings();
     list.build(d, geometry(), skin, false);
   }
 
@@ -514,14 +536,21 @@ struct Simulation::Impl {
   void apply_threshold() {
     d.contact_torque = d.torque;
     if (!laws.has_threshold) return;
-    const double mu_c = laws.mu_c;
+    const RotationThreshold& reading = laws.threshold;
+    const double mu_c = reading.mu_c;
+    const bool zero_torque = reading.reset != ThresholdReset::omega_only;
+    const bool zero_omega = reading.reset != ThresholdReset::torque_only;
     for (std::size_t i = 0; i < d.size(); ++i) {
       if (d.kind[i] != DiscKind::free) continue;
-      const bool block = std::abs(d.torque[i]) < mu_c * d.radius[i] * d.normal_sum[i];
+      const double torque = laws.rolling_apart ? d.torque[i] - d.rolling_torque[i] : d.torque[i];
+      const double sum = laws.normal_vector ? std::hypot(d.normal_vector_x[i], d.normal_vector_y[i])
+                                            : d.normal_sum[i];
+      const double resistance = laws.lever_r_ij ? sum : d.radius[i] * sum;
+      const bool block = std::abs(torque) < mu_c * resistance;
       d.blocked[i] = block;
       if (block) {
-        d.torque[i] = 0;
-        d.omega[i] = 0;
+        if (zero_torque) d.torque[i] = 0;
+        if (zero_omega) d.omega[i] = 0;
       }
     }
   }

@@ -28,6 +28,7 @@ class ForwardingObserver : public RunObserver {
          << " free), dt=" << info.dt << ", t_c=" << info.t_c << ", dt/t_c=" << info.dt_over_t_c
          << ", laws " << info.contact_laws;
     listener_.on_log(id_, line.str());
+    for (const auto& w : info.warnings) listener_.on_log(id_, "warning: " + w);
   }
   void on_progress(const Progress& p) override {
     recorder_.on_progress(p);

@@ -221,6 +221,52 @@ TEST(RunAnalysis, VelocityProfileOfALinearShearFlow) {
   }
 }
 
+TEST(RunAnalysis, AProfileThatSlipsAtTheWallsIsNotHomogeneous) {
+  // The discs between the walls move at 0.6 of the affine profile: the wall layers slip.
+  for (const double slope : {1.0, 0.6}) {
+    RunAnalysis a;
+    SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                         [](double) { return 0.3; }, 0.002, 0.0};
+    std::mt19937_64 rng(5);
+    for (const auto& r : synthetic_records(flat, 100, 1.0, 3)) {
+      a.add_record(r);
+      if (r.step % 5 == 0) add_wall_frame(a, r, rng, slope);
+    }
+    const VelocityProfile v = a.finish().velocity_profile;
+    EXPECT_NEAR(v.slope, slope, 0.02);
+    EXPECT_LT(v.residual, 0.02);
+    EXPECT_EQ(v.homogeneous, slope == 1.0);
+    EXPECT_EQ(v.reason.empty(), slope == 1.0) << v.reason;
+    const auto j = to_json(a.finish());
+    EXPECT_EQ(j["velocity_profile"]["homogeneous"].get<bool>(), slope == 1.0);
+  }
+}
+
+TEST(RunAnalysis, BeforeShearKeepsThePreparedPackingsCoordination) {
+  RunAnalysis a;
+  ObservableRecord early = compress_record(), last = compress_record();
+  early.coordination = 1.0;
+  last.coordination = 4.06;
+  last.coordination_no_rattlers = 4.24;
+  last.coordination_free = 3.9;
+  last.solid_fraction = 0.81;
+  a.add_record(early);
+  a.add_record(last);
+  SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                       [](double) { return 0.3; }, 0.002, 0.0};
+  for (auto r : synthetic_records(flat, 50, 1.0, 3)) {
+    r.coordination = 3.0;  // the sheared state's value must not leak into before_shear
+    a.add_record(r);
+  }
+  const AnalysisSummary s = a.finish();
+  EXPECT_EQ(s.before_shear.at("coordination"), 4.06);
+  EXPECT_EQ(s.before_shear.at("coordination_no_rattlers"), 4.24);
+  EXPECT_EQ(s.before_shear.at("coordination_free"), 3.9);
+  EXPECT_EQ(s.before_shear.at("solid_fraction"), 0.81);
+  EXPECT_EQ(to_json(s)["before_shear"]["coordination"].get<double>(), 4.06);
+  EXPECT_TRUE(to_json(RunAnalysis().finish())["before_shear"].empty());
+}
+
 TEST(RunAnalysis, VelocityProfileLeesEdwardsAndWindowing) {
   RunAnalysis a;
   SyntheticSeries s{[](double) { return 0.2; },

@@ -68,6 +68,54 @@ TEST(Stress, ObliqueContactMakesTheRightShearComponents) {
   EXPECT_NEAR(r.anisotropy_angle, 0.3, 1e-12);
 }
 
+TEST(Stress, MuStarBulkUsesSigmaXyAndTheAsymmetryIsTheTorqueDensity) {
+  // Pair A along x, both discs spinning: tangential damping gives f_t along y, so
+  // sigma_yx = f_t d / V while sigma_xy = 0, and the pair's torques sum to -d f_t.
+  // Pair B along y, at rest: a pure normal force, sigma_yy > 0. mu*_bulk = -sigma_xy /
+  // sigma_yy = 0 here; the transposed component would give -sigma_yx / sigma_yy != 0.
+  Snapshot s;
+  s.discs.add(5.45, 5, 0.5, 1.0, DiscKind::free);
+  s.discs.add(4.55, 5, 0.5, 1.0, DiscKind::free);
+  s.discs.add(15, 15.45, 0.5, 1.0, DiscKind::free);
+  s.discs.add(15, 14.55, 0.5, 1.0, DiscKind::free);
+  s.discs.omega[0] = s.discs.omega[1] = 1.0;
+  s.cell.lx = s.cell.ly = 20;
+  Scene scene = packing_scene(BoundaryType::periodic, NormalModel::linear);
+  // A spring too soft to matter: measure() evaluates the pass again, one dt later.
+  scene.contact.tangential = SpringLaw{1e-6, 10, 100, 100};
+  Simulation sim(scene, s, true);
+  ASSERT_FALSE(sim.setup_failure());
+  const ObservableRecord r = sim.measure();
+  const double dist = 0.9, a = 0.45, m_ij = 0.5 * std::numbers::pi * 0.25;
+  const double f_t = 10 * m_ij * (2 * a * 1.0);  // -gamma m_ij v_t, v_t = -(a w + a w)
+  EXPECT_NEAR(r.stress[1][0], f_t * dist / 400, 1e-12);
+  EXPECT_NEAR(r.stress[0][1], 0, 1e-12);
+  EXPECT_NEAR(r.stress[1][1], 1e4 * 0.1 * dist / 400, 1e-12);
+  EXPECT_NEAR(r.mu_star_bulk, 0, 1e-12);
+  EXPECT_NEAR(r.mu_star, 0, 1e-12);
+  // sigma_xy - sigma_yx = (1/V) sum_i T_i = -dist f_t / V.
+  double torque_sum = 0;
+  for (double t : sim.discs().contact_torque) torque_sum += t;
+  EXPECT_NEAR(torque_sum, -dist * f_t, 1e-12);
+  EXPECT_NEAR(2 * r.stress_antisymmetric, torque_sum / 400, 1e-12);
+}
+
+TEST(Stress, MuStarBulkOfAnObliqueContactIsMinusSigmaXyOverSigmaYy) {
+  // A contact at 120 degrees from x with a tangential force: sigma_xy != sigma_yx.
+  Snapshot s;
+  const double c = std::cos(2.0), sn = std::sin(2.0);
+  s.discs.add(10 + 0.45 * c, 10 + 0.45 * sn, 0.5, 1.0, DiscKind::free);
+  s.discs.add(10 - 0.45 * c, 10 - 0.45 * sn, 0.5, 1.0, DiscKind::free);
+  s.discs.omega[0] = s.discs.omega[1] = -0.5;
+  s.cell.lx = s.cell.ly = 20;
+  Scene scene = packing_scene(BoundaryType::periodic, NormalModel::linear);
+  scene.contact.tangential = SpringLaw{1e4, 10, 100, 100};
+  Simulation sim(scene, s, true);
+  const ObservableRecord r = sim.measure();
+  ASSERT_GT(std::abs(r.stress[0][1] - r.stress[1][0]), 1e-3 * std::abs(r.stress[1][1]));
+  EXPECT_NEAR(r.mu_star_bulk, -r.stress[0][1] / r.stress[1][1], 1e-12);
+}
+
 Snapshot square_lattice(int n, double spacing) {
   Snapshot s;
   for (int a = 0; a < n; ++a)

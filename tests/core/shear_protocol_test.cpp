@@ -122,9 +122,10 @@ TEST(ShearProtocol, WallsHoldThePressureAndGiveASteadyFriction) {
   const double mu = mean_of(rec.shear, 0.3, &ObservableRecord::mu_star);
   EXPECT_GT(mu, 0.15);
   EXPECT_LT(mu, 0.45);
-  // The bulk balances the wall shear: sigma_xy / sigma_yy agrees with F_x / F_y on average.
+  // The bulk balances the wall shear: -sigma_xy / sigma_yy (sigma_xy = sum f_x d_y / V)
+  // agrees with F_x / F_y on average, an independent route to the same number.
   const double mu_bulk = mean_of(rec.shear, 0.3, &ObservableRecord::mu_star_bulk);
-  EXPECT_NEAR(mu_bulk, mu, 0.1);
+  EXPECT_NEAR(mu_bulk, mu, 0.01);
 }
 
 TEST(ShearProtocol, LeesEdwardsBarostatHoldsSigmaYY) {

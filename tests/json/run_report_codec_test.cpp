@@ -64,11 +64,13 @@ TEST(RunReportCodec, RunInfo) {
   info.disc_count = 1100;
   info.free_disc_count = 1024;
   info.contact_laws = "hertz+tangential";
+  info.warnings = {"reset = omega_only ..."};
   const json out = to_json(info);
   EXPECT_EQ(out["t_c"], 0.05);
   EXPECT_EQ(out["free_disc_count"], 1024);
   EXPECT_EQ(out["contact_laws"], "hertz+tangential");
-  EXPECT_EQ(out.size(), 6u);
+  EXPECT_EQ(out["warnings"], json::array({"reset = omega_only ..."}));
+  EXPECT_EQ(out.size(), 7u);
 }
 
 TEST(RunReportCodec, FailureWritesOptionalMembersOnlyWhenSet) {

@@ -12,7 +12,7 @@ auto fields(const SpringLaw& s) {
   return std::tie(s.stiffness, s.damping, s.mu_static, s.mu_dynamic);
 }
 auto fields(const RotationThreshold& t) {
-  return std::tie(t.mu_c);
+  return std::tie(t.mu_c, t.force_sum, t.torque, t.lever, t.reset);
 }
 auto fields(const RadiusSpec& r) {
   return std::tie(r.distribution, r.min, r.max);

@@ -314,6 +314,39 @@ TEST(Contact, AbsentBlocksAreNotComputed) {
   EXPECT_EQ(full.contact.rotation_threshold->mu_c, 0.5);
 }
 
+TEST(Contact, ThresholdReadingsDefaultToThePapersText) {
+  const Scene scene = scene_of(walls_scene());
+  ASSERT_TRUE(scene.contact.rotation_threshold.has_value());
+  EXPECT_TRUE(scene.contact.rotation_threshold->default_reading());
+  auto doc = walls_scene();
+  doc["contact"]["rotation_threshold"] = {{"mu_c", 0.3},
+                                          {"force_sum", "magnitude_of_sum"},
+                                          {"torque", "sliding_only"},
+                                          {"lever", "R_ij"},
+                                          {"reset", "omega_only"}};
+  const RotationThreshold t = *scene_of(doc).contact.rotation_threshold;
+  EXPECT_EQ(t.force_sum, ThresholdForceSum::magnitude_of_sum);
+  EXPECT_EQ(t.torque, ThresholdTorque::sliding_only);
+  EXPECT_EQ(t.lever, ThresholdLever::R_ij);
+  EXPECT_EQ(t.reset, ThresholdReset::omega_only);
+}
+
+TEST(Contact, ThresholdReadingErrorsNameTheMemberAndTheChoices) {
+  auto doc = walls_scene();
+  doc["contact"]["rotation_threshold"]["force_sum"] = "magnitude_of_sums";
+  doc["contact"]["rotation_threshold"]["reset"] = 1;
+  doc["contact"]["rotation_threshold"]["levr"] = "R_ij";
+  const auto errors = errors_of(doc);
+  EXPECT_TRUE(has_error(errors, "/contact/rotation_threshold/force_sum",
+                        "must be one of 'sum_of_magnitudes', 'magnitude_of_sum', got "
+                        "'magnitude_of_sums'; did you mean 'magnitude_of_sum'?"))
+      << describe(errors);
+  EXPECT_TRUE(has_error(errors, "/contact/rotation_threshold/reset", "expected a string"))
+      << describe(errors);
+  EXPECT_TRUE(has_error(errors, "/contact/rotation_threshold/levr", "did you mean 'lever'?"))
+      << describe(errors);
+}
+
 TEST(Contact, MuDynamicDefaultsToFourFifthsOfMuStatic) {
   auto doc = walls_scene();
   doc["contact"]["tangential"].erase("mu_dynamic");
@@ -348,6 +381,21 @@ TEST(Contact, SpringAndThresholdRules) {
 }
 
 // --- boundary -------------------------------------------------------------------------
+
+TEST(Boundary, WallDiscsChoosesTheRowAndExcludesAFixedRadius) {
+  auto doc = walls_scene();
+  doc["boundary"]["wall_discs"] = "polydisperse";
+  EXPECT_EQ(scene_of(doc).boundary.wall_discs, WallDiscs::polydisperse);
+  doc["boundary"]["wall_disc_radius"] = 0.5;
+  EXPECT_TRUE(has_error(errors_of(doc), "/boundary/wall_disc_radius",
+                        "not allowed with wall_discs 'polydisperse'"));
+  doc["boundary"]["wall_discs"] = "rough";
+  EXPECT_TRUE(has_error(errors_of(doc), "/boundary/wall_discs",
+                        "must be one of 'uniform', 'polydisperse', got 'rough'"));
+  auto periodic = listed_scene();
+  periodic["boundary"]["wall_discs"] = "uniform";
+  EXPECT_TRUE(has_error(errors_of(periodic), "/boundary/wall_discs", "without walls"));
+}
 
 TEST(Boundary, WallsNeedPressureAndTakeOnlyWallFields) {
   auto doc = walls_scene();

@@ -57,10 +57,18 @@ nlohmann::json to_json(const AnalysisSummary& s) {
                        {{"y_over_l", numbers(s.velocity_profile.y_over_l)},
                         {"vx_over_v", numbers(s.velocity_profile.vx_over_v)},
                         {"frames", s.velocity_profile.frames},
-                        {"over", s.velocity_profile.over}}},
+                        {"over", s.velocity_profile.over},
+                        {"slope", number(s.velocity_profile.slope)},
+                        {"residual", number(s.velocity_profile.residual)},
+                        {"homogeneous", s.velocity_profile.homogeneous}}},
                       {"transient_hardness", number(s.transient_hardness)},
                       {"peak_q_over_p", number(s.peak_q_over_p)}};
   if (!s.transient_reason.empty()) j["transient_reason"] = s.transient_reason;
+  if (!s.velocity_profile.reason.empty())
+    j["velocity_profile"]["reason"] = s.velocity_profile.reason;
+  nlohmann::json before = nlohmann::json::object();
+  for (const auto& [name, value] : s.before_shear) before[name] = number(value);
+  j["before_shear"] = before;
   return j;
 }
 

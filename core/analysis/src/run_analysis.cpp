@@ -4,9 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
 #include <limits>
 #include <mutex>
 #include <span>
+#include <sstream>
 #include <stdexcept>
 
 #include "shearcell/analysis/force_histogram.h"
@@ -45,6 +47,9 @@ const std::vector<std::string>& averaged_observables() {
                                                  "anisotropy",
                                                  "void_ratio",
                                                  "solid_fraction",
+                                                 "solid_fraction_bulk",
+                                                 "stress_antisymmetric",
+                                                 "mean_abs_omega",
                                                  "p",
                                                  "q",
                                                  "inertial_number",
@@ -67,6 +72,7 @@ struct RunAnalysis::Impl {
   // starting point for the transient hardness.
   bool have_pre = false;
   double pre_strain = 0, pre_q_over_p = 0;
+  ObservableRecord pre_record;
   bool have_origin = false;
   double origin_strain = 0, origin_q_over_p = 0;
   StrainChunks<ForceSet> forces;
@@ -85,6 +91,7 @@ void RunAnalysis::add_record(const ObservableRecord& record) {
       m.have_pre = true;
       m.pre_strain = record.strain;
       m.pre_q_over_p = record.q_over_p;
+      m.pre_record = record;
     }
     return;
   }
@@ -253,6 +260,32 @@ void RunAnalysis::Impl::transient(AnalysisSummary& s, const CriticalStateWindow&
   s.transient_hardness = fit.slope;
 }
 
+namespace {
+
+void judge_homogeneity(VelocityProfile& p, const AnalysisOptions& options) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const LinearFit fit = fit_line(p.y_over_l, p.vx_over_v);
+  if (!fit.ok) {
+    p.slope = p.residual = nan;
+    p.reason = "fewer than 2 bins of the velocity profile";
+    return;
+  }
+  p.slope = fit.slope;
+  p.residual = std::sqrt(fit.chi2 / static_cast<double>(p.y_over_l.size()));
+  p.homogeneous = std::abs(p.slope - 1) <= options.profile_slope_tolerance &&
+                  p.residual <= options.profile_residual_tolerance;
+  if (!p.homogeneous) {
+    std::ostringstream why;
+    why << std::setprecision(3) << "not homogeneous shear: a line through the velocity profile has "
+        << "slope " << p.slope << " (imposed 1, tolerance " << options.profile_slope_tolerance
+        << ") and an rms residual of " << p.residual << " (tolerance "
+        << options.profile_residual_tolerance << "): the wall layers slip or a shear band formed";
+    p.reason = why.str();
+  }
+}
+
+}  // namespace
+
 AnalysisSummary RunAnalysis::finish() const {
   std::lock_guard lock(impl_->mutex);
   const Impl& m = *impl_;
@@ -285,6 +318,15 @@ AnalysisSummary RunAnalysis::finish() const {
   s.velocity_profile =
       m.velocity.merged_from(from, VelocityProfileBins(m.options.velocity_bins)).profile();
   s.velocity_profile.over = over;
+  judge_homogeneity(s.velocity_profile, m.options);
+  if (m.have_pre) {
+    m.pre_record.for_each_scalar([&](const char* key, double v) {
+      for (const char* name :
+           {"coordination", "coordination_no_rattlers", "coordination_free", "solid_fraction",
+            "solid_fraction_bulk", "void_ratio", "p", "q_over_p", "anisotropy"})
+        if (std::string_view(name) == key) s.before_shear[name] = v;
+    });
+  }
 
   m.transient(s, s.window);
   return s;

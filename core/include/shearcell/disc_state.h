@@ -18,8 +18,11 @@ struct DiscState {
   std::vector<double> angle, omega;    ///< theta, angular velocity about z
   std::vector<double> fx, fy, torque;  ///< of the last force pass (torque after the threshold)
   std::vector<double> contact_torque;  ///< torque before the threshold (stress asymmetry)
-  std::vector<double> normal_sum;      ///< S_i = sum |f_n| over the contacts of i
-  std::vector<std::uint8_t> blocked;   ///< 1 where mu_c blocked the disc in the last pass
+  std::vector<double> normal_sum;      ///< S_i = sum |f_n| (or R_ij |f_n|) over i's contacts
+  /// sum f_n n and the rolling torques on i: sized only when the threshold's reading needs
+  /// them (magnitude_of_sum, sliding_only), empty otherwise.
+  std::vector<double> normal_vector_x, normal_vector_y, rolling_torque;
+  std::vector<std::uint8_t> blocked;  ///< 1 where mu_c blocked the disc in the last pass
   // cold: fixed for the run
   std::vector<double> radius, mass, inertia, inv_mass, inv_inertia;
   std::vector<DiscKind> kind;

@@ -22,16 +22,19 @@ struct ObservableRecord {
   Mat2 stress_kinetic{};  ///< (1/V) sum m v'v' about the mean streaming profile
   Mat2 fabric{};          ///< (1/N_c) sum n n over free-free contacts
   double p = 0, q = 0, q_over_p = 0;
-  double mu_star = 0;       ///< walls: F_x / F_y on the top wall; else sigma_xy / sigma_yy
-  double mu_star_bulk = 0;  ///< sigma_xy / sigma_yy of the bulk tensor
+  double mu_star = 0;               ///< walls: F_x / F_y on the top wall; else sigma_xy / sigma_yy
+  double mu_star_bulk = 0;          ///< -sigma_xy / sigma_yy of the bulk (total) tensor
+  double stress_antisymmetric = 0;  ///< (sigma_xy - sigma_yx) / 2 = sum_i T_i / (2 V)
   double anisotropy = 0, anisotropy_angle = 0;
   double coordination = 0;              ///< contacts per free disc, wall contacts included
   double coordination_no_rattlers = 0;  ///< after removing discs with < 2 contacts repeatedly
   double coordination_free = 0;         ///< free-free contacts only
   double solid_fraction = 0, void_ratio = 0;
+  double solid_fraction_bulk = 0;  ///< walls: grains in a band clear of the walls; else = nu
   double inertial_number = 0;
   double strain = 0;  ///< accumulated shear strain of the run
   double kinetic_energy = 0, rotational_energy = 0;
+  double mean_abs_omega = 0;  ///< <|omega|> over free discs
   double blocked_fraction = 0, sliding_fraction = 0;
   double wall_gap = 0;        ///< walls: L_z; else the cell height L_y
   double pressure_error = 0;  ///< (sigma_yy or p) relative to sigma_conf; 0 without pressure
@@ -43,6 +46,7 @@ struct ObservableRecord {
     f("q_over_p", q_over_p);
     f("mu_star", mu_star);
     f("mu_star_bulk", mu_star_bulk);
+    f("stress_antisymmetric", stress_antisymmetric);
     f("anisotropy", anisotropy);
     f("anisotropy_angle", anisotropy_angle);
     f("coordination", coordination);
@@ -50,10 +54,12 @@ struct ObservableRecord {
     f("coordination_free", coordination_free);
     f("solid_fraction", solid_fraction);
     f("void_ratio", void_ratio);
+    f("solid_fraction_bulk", solid_fraction_bulk);
     f("inertial_number", inertial_number);
     f("strain", strain);
     f("kinetic_energy", kinetic_energy);
     f("rotational_energy", rotational_energy);
+    f("mean_abs_omega", mean_abs_omega);
     f("blocked_fraction", blocked_fraction);
     f("sliding_fraction", sliding_fraction);
     f("wall_gap", wall_gap);

@@ -32,9 +32,39 @@ struct SpringLaw {
   double mu_dynamic = 0;  ///< mu_d or mu_r,d (<= mu_static; defaults to 0.8 mu_static)
 };
 
-/// Rotation threshold, physics.md: |T_i| < mu_c R_i sum|f_n| blocks disc i (T_i = omega_i = 0).
+/// The readings of the rotation threshold the paper's words admit (physics.md "Readings");
+/// the first value of each is the paper's text and the default.
+enum class ThresholdForceSum {
+  sum_of_magnitudes,  ///< S_i = sum_c |f_n|
+  magnitude_of_sum,   ///< S_i = |sum_c f_n n|
+};
+enum class ThresholdTorque {
+  total,         ///< T_i: every contact torque (sliding and rolling)
+  sliding_only,  ///< T_i without the rolling torques
+};
+enum class ThresholdLever {
+  R_i,   ///< mu_c R_i S_i
+  R_ij,  ///< mu_c sum_c R_ij |f_n| (per contact), or |sum_c R_ij f_n n| with magnitude_of_sum
+};
+enum class ThresholdReset {
+  torque_and_omega,  ///< a blocked disc: T_i = 0 and omega_i = 0
+  omega_only,        ///< omega_i = 0, T_i kept (a dt-dependent rotational viscosity)
+  torque_only,       ///< T_i = 0, omega_i kept
+};
+
+/// Rotation threshold, physics.md: |T_i| < mu_c R_i sum|f_n| blocks disc i (T_i = omega_i = 0),
+/// in the default reading.
 struct RotationThreshold {
   double mu_c = 0;
+  ThresholdForceSum force_sum = ThresholdForceSum::sum_of_magnitudes;
+  ThresholdTorque torque = ThresholdTorque::total;
+  ThresholdLever lever = ThresholdLever::R_i;
+  ThresholdReset reset = ThresholdReset::torque_and_omega;
+
+  bool default_reading() const {
+    return force_sum == ThresholdForceSum::sum_of_magnitudes && torque == ThresholdTorque::total &&
+           lever == ThresholdLever::R_i && reset == ThresholdReset::torque_and_omega;
+  }
 };
 
 /// The contact model of a stage. An absent block is a law that is not computed.
@@ -81,6 +111,12 @@ struct Particles {
 
 enum class BoundaryType { periodic, lees_edwards, walls };
 
+/// How the glued wall discs are built (each wall one row, centres on its centre line).
+enum class WallDiscs {
+  uniform,       ///< touching discs of wall_disc_radius (default: the grains' mean radius)
+  polydisperse,  ///< touching discs with radii drawn like the grains': a rougher surface
+};
+
 /// Cell-height control for Lees-Edwards under pressure: M L_y'' = L_x (s_yy - s_conf) - g L_y'.
 struct Barostat {
   std::optional<double> mass;     ///< M_b; default chosen by the engine (documented in api/)
@@ -89,12 +125,13 @@ struct Barostat {
 
 struct Boundary {
   BoundaryType type = BoundaryType::periodic;
-  std::optional<double> confining_pressure;  ///< sigma_conf
-  std::optional<double> solid_fraction;      ///< lees_edwards at constant volume
-  std::optional<Vec2> box;                   ///< [L_x, L_y] for listed discs
-  double aspect_ratio = 1.0;                 ///< walls: L_z / L_x of the prepared sample
-  std::optional<double> wall_disc_radius;    ///< walls: default the mean radius
-  std::optional<double> wall_mass;           ///< walls: default the mass of the top wall's discs
+  std::optional<double> confining_pressure;   ///< sigma_conf
+  std::optional<double> solid_fraction;       ///< lees_edwards at constant volume
+  std::optional<Vec2> box;                    ///< [L_x, L_y] for listed discs
+  double aspect_ratio = 1.0;                  ///< walls: L_z / L_x of the prepared sample
+  std::optional<double> wall_disc_radius;     ///< walls: default the mean radius
+  WallDiscs wall_discs = WallDiscs::uniform;  ///< walls: how the wall rows are built
+  std::optional<double> wall_mass;            ///< walls: default the mass of the top wall's discs
   Barostat barostat;
 };
 
@@ -173,5 +210,10 @@ const char* to_string(BoundaryType t);
 const char* to_string(StageKind k);
 const char* to_string(IntervalUnit u);
 const char* to_string(Preset p);
+const char* to_string(WallDiscs w);
+const char* to_string(ThresholdForceSum v);
+const char* to_string(ThresholdTorque v);
+const char* to_string(ThresholdLever v);
+const char* to_string(ThresholdReset v);
 
 }  // namespace shearcell

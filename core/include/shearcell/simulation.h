@@ -48,6 +48,8 @@ struct RunInfo {
   std::int64_t disc_count = 0;  ///< all discs, wall discs included
   std::int64_t free_disc_count = 0;
   std::string contact_laws;  ///< e.g. "hertz+tangential+rolling+threshold"
+  /// Choices of the scene that run but deserve a word (each names what to change).
+  std::vector<std::string> warnings;
 };
 
 /// A numerical or setup failure, as the service's error object.

@@ -43,8 +43,10 @@ TrajectoryReader::TrajectoryReader(const std::string& path)
     frames_ = std::min(frames_, rows_of(top, kDiscs + "/" + f + "/value"));
   const std::string o = TrajectoryLayout::observables;
   observables_ = std::min(rows_of(top, o + "/p/step"), rows_of(top, o + "/stage_index/value"));
+  // A file written before an observable existed lacks it: it reads as 0 (docs/trajectory.md).
   ObservableRecord{}.for_each_scalar([&](const char* name, double) {
-    observables_ = std::min(observables_, rows_of(top, o + "/" + name + "/value"));
+    const std::string dataset = o + "/" + name + "/value";
+    if (top.has(dataset)) observables_ = std::min(observables_, rows_of(top, dataset));
   });
 }
 
@@ -145,7 +147,9 @@ std::vector<ObservableRecord> TrajectoryReader::observables(std::int64_t limit) 
     out[r].time = time[r];
     out[r].stage_index = stage[r];
   }
+  H5Location top(file_.id(), ctx_);
   ObservableRecord{}.for_each_scalar([&](const char* name, double) {
+    if (!top.has(o + "/" + name + "/value")) return;
     const auto v = open(std::string(name) + "/value").read<double>(0, m);
     for (std::size_t r = 0; r < m; ++r) {
       out[r].for_each_scalar([&](const char* n2, double& field) {

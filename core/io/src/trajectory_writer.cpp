@@ -58,7 +58,7 @@ bool dimensionless(const std::string& name) {
       "coordination_free", "solid_fraction",  "void_ratio",
       "inertial_number",   "strain",          "blocked_fraction",
       "sliding_fraction",  "pressure_error",  "fabric",
-      "stage_index",       "anisotropy_angle"};
+      "stage_index",       "anisotropy_angle", "solid_fraction_bulk"};
   return std::find(std::begin(names), std::end(names), name) != std::end(names);
 }
 

@@ -50,7 +50,8 @@ nlohmann::json to_json(const RunInfo& info) {
           {"dt_over_t_c", info.dt_over_t_c},
           {"disc_count", info.disc_count},
           {"free_disc_count", info.free_disc_count},
-          {"contact_laws", info.contact_laws}};
+          {"contact_laws", info.contact_laws},
+          {"warnings", info.warnings}};
 }
 
 nlohmann::json to_json(const Failure& failure) {

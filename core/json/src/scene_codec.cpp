@@ -343,7 +343,18 @@ class SceneReader {
 
   RotationThreshold read_threshold(const json& value, const std::string& pointer) {
     ObjectReader r(value, pointer, errors_);
-    return {r.number("mu_c", NumberRange::non_negative(), Presence::required).value_or(0)};
+    RotationThreshold t;
+    t.mu_c = r.number("mu_c", NumberRange::non_negative(), Presence::required).value_or(0);
+    t.force_sum = r.choice("force_sum", {ThresholdForceSum::sum_of_magnitudes,
+                                         ThresholdForceSum::magnitude_of_sum})
+                      .value_or(t.force_sum);
+    t.torque = r.choice("torque", {ThresholdTorque::total, ThresholdTorque::sliding_only})
+                   .value_or(t.torque);
+    t.lever = r.choice("lever", {ThresholdLever::R_i, ThresholdLever::R_ij}).value_or(t.lever);
+    t.reset = r.choice("reset", {ThresholdReset::torque_and_omega, ThresholdReset::omega_only,
+                                 ThresholdReset::torque_only})
+                  .value_or(t.reset);
+    return t;
   }
 
   // --- boundary ------------------------------------------------------------------------
@@ -362,6 +373,8 @@ class SceneReader {
     boundary.aspect_ratio = r.number("aspect_ratio", NumberRange::positive()).value_or(1.0);
     boundary.wall_disc_radius = r.number("wall_disc_radius", NumberRange::positive());
     boundary.wall_mass = r.number("wall_mass", NumberRange::positive());
+    boundary.wall_discs = r.choice("wall_discs", {WallDiscs::uniform, WallDiscs::polydisperse})
+                              .value_or(boundary.wall_discs);
     if (const auto* barostat = r.field("barostat")) {
       ObjectReader b(*barostat, r.pointer("barostat"), errors_);
       boundary.barostat.mass = b.number("mass", NumberRange::positive());
@@ -375,6 +388,10 @@ class SceneReader {
       r.forbid("box", "with walls: the cell is built around the generated discs");
       r.forbid("barostat", "with walls: the top wall is the barostat (wall_mass)");
       r.require("confining_pressure", "a number > 0 (walls are pressure controlled)");
+      if (boundary.wall_discs == WallDiscs::polydisperse && boundary.wall_disc_radius) {
+        r.error("wall_disc_radius",
+                "not allowed with wall_discs 'polydisperse': its radii are drawn like the grains'");
+      }
       if (form == ParticleForm::listed) {
         r.error("type",
                 "walls need generated discs or a packing; listed discs go in a "
@@ -383,7 +400,7 @@ class SceneReader {
       return boundary;
     }
 
-    for (const char* wall_field : {"aspect_ratio", "wall_disc_radius", "wall_mass"}) {
+    for (const char* wall_field : {"aspect_ratio", "wall_disc_radius", "wall_mass", "wall_discs"}) {
       r.forbid(wall_field, "without walls");
     }
     if (*type == BoundaryType::periodic) {
@@ -708,7 +725,11 @@ json write_spring(const SpringLaw& law) {
 }
 
 json write_threshold(const RotationThreshold& threshold) {
-  return {{"mu_c", threshold.mu_c}};
+  return {{"mu_c", threshold.mu_c},
+          {"force_sum", to_string(threshold.force_sum)},
+          {"torque", to_string(threshold.torque)},
+          {"lever", to_string(threshold.lever)},
+          {"reset", to_string(threshold.reset)}};
 }
 
 /// An override names every block, so the stage's model is explicit: absent blocks are null.
@@ -761,6 +782,7 @@ json write_boundary(const Boundary& boundary) {
     out["aspect_ratio"] = boundary.aspect_ratio;
     if (boundary.wall_disc_radius) out["wall_disc_radius"] = *boundary.wall_disc_radius;
     if (boundary.wall_mass) out["wall_mass"] = *boundary.wall_mass;
+    out["wall_discs"] = to_string(boundary.wall_discs);
     return out;
   }
   if (boundary.solid_fraction) out["solid_fraction"] = *boundary.solid_fraction;

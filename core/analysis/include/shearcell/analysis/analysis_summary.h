@@ -38,6 +38,11 @@ struct VelocityProfile {
   std::vector<double> y_over_l, vx_over_v;  ///< <v_x>(y)/V against y/L_z
   std::int64_t frames = 0;
   std::string over;  ///< "critical_state" or "all_shear"
+  /// A line through the profile: slope 1 is the imposed shear; below 1 the wall layers
+  /// slip. NaN with fewer than 2 bins.
+  double slope = 0, residual = 0;  ///< residual: rms distance of the bins from the line
+  bool homogeneous = false;        ///< slope and residual within AnalysisOptions' tolerances
+  std::string reason;              ///< why it is not homogeneous
 };
 
 struct AnalysisSummary {
@@ -45,6 +50,9 @@ struct AnalysisSummary {
   /// mu_star, mu_star_bulk, q_over_p, coordination, ... over the critical-state window;
   /// empty while it is not reached (window.reason says why).
   std::map<std::string, Estimate> averages;
+  /// The last record before the first shear stage (the prepared packing): coordination in
+  /// each counting, solid fraction, stress ratio, anisotropy. Empty without one.
+  std::map<std::string, double> before_shear;
   Distribution normal_force, tangential_force, rolling_torque;
   VelocityProfile velocity_profile;
   double transient_hardness = 0;  ///< slope d(q/p)/d(strain) before the peak; NaN if unknown

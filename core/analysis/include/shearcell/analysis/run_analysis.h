@@ -41,6 +41,10 @@ struct AnalysisOptions {
   CriticalStateOptions critical_state;
   DistributionFitOptions distribution;
   std::size_t velocity_bins = 20;  ///< bins of y/L in the velocity profile
+  /// The profile is homogeneous shear when a line through it has |slope - 1| and an rms
+  /// residual (both in units of the imposed velocity difference) within these.
+  double profile_slope_tolerance = 0.15;
+  double profile_residual_tolerance = 0.05;
   std::size_t max_chunks = 256;    ///< per-output-step accumulators kept (see above)
   /// transient hardness: q/p is fitted from the start of shear up to the first record
   /// reaching q0 + fraction (peak - q0); 1 = up to the peak (the paper's "before the peak").
