@@ -1,0 +1,204 @@
+#!/usr/bin/env python3
+"""The paper's mu_c study through shearcelld and the Python client.
+
+For each geometry (Lees-Edwards, walls) and seed: one preparation job compresses a fresh
+packing (frictionless, to sigma_conf and rest); then one sweep over mu_c starts every
+value from that packing (`particles.from_job`) and shears it. The table (one row per
+geometry, reading, mu_c and seed, with the critical-state means and their error bars)
+goes to OUT/reproduction.csv, the fits over the seeds to OUT/fits.csv; the elapsed time
+is printed. Nothing is computed here that the service did not report, except the mean
+over seeds and the fit of those means (the same model as the service's sweep fit).
+
+  /usr/bin/python3 scripts/studies/reproduce_paper.py --url http://127.0.0.1:8080 \
+      --discs 1024 --seeds 1,2,3 --out docs/data/reproduction
+"""
+import argparse
+import copy
+import csv
+import math
+import os
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "client", "python"))
+from shearcell import Client  # noqa: E402
+
+PAPER_MU_C = [0, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 1, 2]
+QUANTITIES = ["mu_star", "mu_star_bulk", "q_over_p", "blocked_fraction", "mean_abs_omega",
+              "inertial_number", "coordination", "coordination_no_rattlers",
+              "coordination_free", "anisotropy", "solid_fraction", "solid_fraction_bulk",
+              "sliding_fraction"]
+READINGS = {"default": {}, "magnitude_of_sum": {"force_sum": "magnitude_of_sum"},
+            "omega_only": {"reset": "omega_only"}, "sliding_only": {"torque": "sliding_only"},
+            "lever_R_ij": {"lever": "R_ij"}, "torque_only": {"reset": "torque_only"}}
+
+CONTACT = {
+    "normal": {"model": "hertz", "stiffness": 1.0e4, "damping": 50.0},
+    "tangential": {"stiffness": 8.0e3, "damping": 25.0, "mu_static": 0.4, "mu_dynamic": 0.32},
+    "rolling": {"stiffness": 2.0e3, "damping": 10.0, "mu_static": 0.1, "mu_dynamic": 0.08},
+}
+BOUNDARY = {"lees_edwards": {"type": "lees_edwards", "confining_pressure": 1.0},
+            "walls": {"type": "walls", "confining_pressure": 1.0}}
+
+
+def preparation(geometry, discs, seed):
+    until = {"kinetic_energy_per_disc": 1.0e-8}
+    if geometry == "lees_edwards":
+        until["pressure_tolerance"] = 0.01
+    return {
+        "name": f"prepare-{geometry}-{discs}-seed{seed}",
+        "seed": seed,
+        "particles": {"count": discs,
+                      "radius": {"distribution": "uniform_mass", "min": 0.25, "max": 1.0},
+                      "density": 1.0},
+        "contact": {"normal": CONTACT["normal"]},
+        "boundary": BOUNDARY[geometry],
+        "protocol": [{"stage": "compress", "until": until}],
+        "integration": {"dt_fraction": 0.02, "max_overlap": 0.5},
+        "output": {"observables_every": {"steps": 5000}},
+    }
+
+
+def shear_scene(prep_id, geometry, strain, reading):
+    contact = copy.deepcopy(CONTACT)
+    contact["rotation_threshold"] = {"mu_c": 0.0, **READINGS[reading]}
+    boundary = dict(BOUNDARY[geometry])
+    if geometry == "walls":  # the packing brings its walls
+        boundary = {"type": "walls", "confining_pressure": 1.0}
+    return {
+        "name": f"paper-{geometry}-{reading}",
+        "particles": {"from_job": prep_id},
+        "contact": contact,
+        "boundary": boundary,
+        "protocol": [{"stage": "shear", "inertial_number": 1.0e-3, "strain": strain}],
+        "integration": {"dt_fraction": 0.02, "max_overlap": 0.5},
+        "output": {"observables_every": {"strain": 0.004}, "frames_every": {"strain": 0.1},
+                   "fields": ["position", "velocity", "angular_velocity", "contacts"]},
+    }
+
+
+def saturating_fit(x, y, err):
+    """Weighted least squares of A - B exp(-C x) over a grid of C (the fit is linear in A,
+    B for fixed C): robust, and the same model as the service's sweep fit."""
+    best = None
+    for k in range(1, 4001):
+        c = 0.05 * k  # C in (0, 200]
+        w = [1 / (e * e) if e > 0 else 1.0 for e in err]
+        g = [math.exp(-c * xi) for xi in x]
+        sw, sg, sgg = sum(w), sum(wi * gi for wi, gi in zip(w, g)), sum(wi * gi * gi for wi, gi in zip(w, g))
+        sy, syg = sum(wi * yi for wi, yi in zip(w, y)), sum(wi * yi * gi for wi, yi, gi in zip(w, y, g))
+        det = sw * sgg - sg * sg
+        if det <= 0:
+            continue
+        a = (sy * sgg - syg * sg) / det
+        b = -(sw * syg - sg * sy) / det
+        chi2 = sum(wi * (yi - (a - b * gi)) ** 2 for wi, yi, gi in zip(w, y, g))
+        if best is None or chi2 < best[3]:
+            best = (a, b, c, chi2)
+    if best is None:
+        return None
+    a, b, c, chi2 = best
+    return {"A": a, "B": b, "C": c, "chi2_reduced": chi2 / max(1, len(x) - 3)}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--url", default=os.environ.get("SHEARCELL_URL", "http://127.0.0.1:8080"))
+    ap.add_argument("--discs", type=int, default=1024)
+    ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--values", default=",".join(f"{v:g}" for v in PAPER_MU_C))
+    ap.add_argument("--geometries", default="lees_edwards,walls")
+    ap.add_argument("--readings", default="default")
+    ap.add_argument("--strain", type=float, default=1.0)
+    ap.add_argument("--out", default="docs/data/reproduction")
+    args = ap.parse_args()
+    seeds = [int(s) for s in args.seeds.split(",") if s]
+    values = [float(v) for v in args.values.split(",") if v]
+    geometries = [g for g in args.geometries.split(",") if g]
+    readings = [r for r in args.readings.split(",") if r]
+    for g in geometries:
+        if g not in BOUNDARY:
+            sys.exit(f"reproduce_paper: unknown geometry {g!r} (lees_edwards, walls)")
+    for r in readings:
+        if r not in READINGS:
+            sys.exit(f"reproduce_paper: unknown reading {r!r} ({', '.join(READINGS)})")
+    os.makedirs(args.out, exist_ok=True)
+    client = Client(args.url)
+    t0 = time.time()
+    preps = {}
+    for g in geometries:
+        for s in seeds:
+            preps[(g, s)] = client.submit(preparation(g, args.discs, s), tags={"study": "reproduction"})
+    for key, job in preps.items():
+        doc = job.wait()
+        if doc["state"] != "succeeded":
+            sys.exit(f"reproduce_paper: preparation {key} ended {doc['state']}: {doc.get('error')}")
+        print(f"prepared {key}: job {job.id} ({time.time() - t0:.0f} s)", flush=True)
+    # The prepared packing's coordination: the last record of its compression.
+    prepared = {key: job.analysis().get("before_shear", {}) for key, job in preps.items()}
+    sweeps = {}
+    for g in geometries:
+        for r in readings:
+            for s in seeds:
+                sweeps[(g, r, s)] = client.sweep(shear_scene(preps[(g, s)].id, g, args.strain, r),
+                                                 "/contact/rotation_threshold/mu_c", values,
+                                                 seeds=[s], fit="saturating_exponential")
+    rows = []
+    for (g, r, s), sweep in sweeps.items():
+        doc = sweep.wait(progress=False)
+        for entry in doc["jobs"]:
+            job = client.job(entry["job_id"])
+            analysis = job.analysis()
+            out = {"geometry": g, "reading": r, "seed": s, "mu_c": entry["value"],
+                   "job_id": entry["job_id"], "state": job.status()["state"],
+                   "reached": analysis["critical_state"]["reached"],
+                   "window": f"{analysis['critical_state']['strain_begin']}-{analysis['critical_state']['strain_end']}",
+                   "profile_slope": analysis["velocity_profile"].get("slope"),
+                   "z_before_shear": prepared[(g, s)].get("coordination"),
+                   "z_before_shear_no_rattlers": prepared[(g, s)].get("coordination_no_rattlers"),
+                   "alpha_normal": analysis["distributions"]["normal_force"]["alpha"],
+                   "beta_normal": analysis["distributions"]["normal_force"]["beta"],
+                   "transient_hardness": analysis.get("transient_hardness")}
+            for q in QUANTITIES:
+                e = analysis["averages"].get(q)
+                out[q] = e["mean"] if e else None
+                out[q + "_err"] = e["error"] if e else None
+            rows.append(out)
+        print(f"swept {g} {r} seed {s} ({time.time() - t0:.0f} s)", flush=True)
+    with open(os.path.join(args.out, "reproduction.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    fits = []
+    for g in geometries:
+        for r in readings:
+            xs, ys, es = [], [], []
+            for v in values:
+                mus = [row["mu_star"] for row in rows
+                       if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v and row["mu_star"] is not None]
+                if not mus:
+                    continue
+                mean = sum(mus) / len(mus)
+                errs = [row["mu_star_err"] for row in rows
+                        if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v and row["mu_star_err"]]
+                spread = (math.sqrt(sum((m - mean) ** 2 for m in mus) / (len(mus) - 1)) / math.sqrt(len(mus))
+                          if len(mus) > 1 else 0.0)
+                within = math.sqrt(sum(e * e for e in errs)) / len(errs) if errs else 0.0
+                xs.append(v)
+                ys.append(mean)
+                es.append(max(3 * spread, within))
+            fit = saturating_fit(xs, ys, es) if len(xs) >= 4 else None
+            fits.append({"geometry": g, "reading": r, "points": len(xs),
+                         **(fit or {"A": None, "B": None, "C": None, "chi2_reduced": None})})
+            print(f"fit {g} {r}: {fit}", flush=True)
+    with open(os.path.join(args.out, "fits.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(fits[0]))
+        w.writeheader()
+        w.writerows(fits)
+    print(f"reproduce_paper: {len(rows)} sheared jobs, {len(preps)} preparations, "
+          f"{time.time() - t0:.0f} s wall; tables in {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

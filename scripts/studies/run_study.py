@@ -1,0 +1,240 @@
+#!/usr/bin/env python3
+"""Studies of the paper's model, each a set of variants of one base scene.
+
+  mu0       what sets mu*(mu_c = 0): one setting of the model changed at a time
+  readings  mu*(mu_c) for each reading of the rotation threshold (physics.md "Readings")
+
+Each variant is a scene derived from the base (the paper's parameters, 256 discs,
+Lees-Edwards under sigma_conf = 1, I = 1e-3, sheared to strain 1, no rotation threshold,
+which is mu_c = 0 to the bit). Every run is `shearcell run`; the means are taken here from
+the stored trajectory over strain >= WINDOW_START of the shear stage, with error bars of
+three standard errors from 10 block means (the window is fixed, so variants compare on the
+same strains whatever the critical-state detector says).
+
+Resumable: a variant whose row is already in the CSV is skipped, so the study can be run
+in parts (`--only NAME,...`). Usage (use Debian's python for h5py):
+
+  /usr/bin/python3 scripts/studies/run_study.py mu0 --bin build/bin --out docs/data
+  /usr/bin/python3 scripts/studies/run_study.py readings --only default_0.1,default_0.5
+"""
+import argparse
+import copy
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+WINDOW_START = 0.3
+COLUMNS = ["mu_star", "mu_star_bulk", "q_over_p", "solid_fraction", "solid_fraction_bulk",
+           "coordination", "coordination_no_rattlers", "coordination_free", "anisotropy",
+           "sliding_fraction", "mean_abs_omega", "inertial_number"]
+
+BASE = {
+    "name": "base",
+    "seed": 1,
+    "particles": {"count": 256,
+                  "radius": {"distribution": "uniform_mass", "min": 0.25, "max": 1.0},
+                  "density": 1.0},
+    "contact": {
+        "normal": {"model": "hertz", "stiffness": 1.0e4, "damping": 50.0},
+        "tangential": {"stiffness": 8.0e3, "damping": 25.0, "mu_static": 0.4, "mu_dynamic": 0.32},
+        "rolling": {"stiffness": 2.0e3, "damping": 10.0, "mu_static": 0.1, "mu_dynamic": 0.08},
+    },
+    "boundary": {"type": "lees_edwards", "confining_pressure": 1.0},
+    "protocol": [
+        {"stage": "compress", "until": {"kinetic_energy_per_disc": 1.0e-8, "pressure_tolerance": 0.01},
+         "contact": {"tangential": None, "rolling": None}},
+        {"stage": "shear", "inertial_number": 1.0e-3, "strain": 1.0},
+    ],
+    "integration": {"dt_fraction": 0.02, "max_overlap": 0.5},
+    "output": {"observables_every": {"strain": 0.004}, "frames_every": {"strain": 0.25},
+               "fields": ["position", "velocity", "angular_velocity"]},
+}
+
+
+def scaled(section, factor, keys):
+    def change(scene):
+        for block in section:
+            for k in keys:
+                scene["contact"][block][k] *= factor
+    return change
+
+
+def setter(path, value):
+    def change(scene):
+        node = scene
+        for k in path[:-1]:
+            node = node[k]
+        node[path[-1]] = value
+    return change
+
+
+def walls(**extra):
+    def change(scene):
+        scene["boundary"] = {"type": "walls", "confining_pressure": 1.0, **extra}
+        scene["protocol"][0] = {"stage": "compress", "until": {"kinetic_energy_per_disc": 1.0e-8},
+                                "contact": {"tangential": None, "rolling": None}}
+    return change
+
+
+def both(*changes):
+    def change(scene):
+        for c in changes:
+            c(scene)
+    return change
+
+
+def no_rolling(scene):
+    del scene["contact"]["rolling"]
+
+
+def equal_mu(scene):
+    scene["contact"]["tangential"]["mu_dynamic"] = scene["contact"]["tangential"]["mu_static"]
+    scene["contact"]["rolling"]["mu_dynamic"] = scene["contact"]["rolling"]["mu_static"]
+
+
+ALL = ["normal", "tangential", "rolling"]
+def threshold(mu_c, **reading):
+    return setter(["contact", "rotation_threshold"], {"mu_c": mu_c, **reading})
+
+
+READINGS = {
+    "default": {},
+    "magnitude_of_sum": {"force_sum": "magnitude_of_sum"},
+    "sliding_only": {"torque": "sliding_only"},
+    "lever_R_ij": {"lever": "R_ij"},
+    "omega_only": {"reset": "omega_only"},
+    "torque_only": {"reset": "torque_only"},
+}
+READING_MU_C = {"default": [0.05, 0.1, 0.2, 0.5, 2], "magnitude_of_sum": [0.05, 0.1, 0.2, 0.5, 2],
+                "omega_only": [0.05, 0.1, 0.2, 0.5, 2], "sliding_only": [0.1, 0.5],
+                "lever_R_ij": [0.1, 0.5], "torque_only": [0.1, 0.5]}
+
+# study -> variant name -> (what changed, change)
+STUDIES = {"mu0": {
+    "base": ("the paper's parameters (reference)", lambda s: None),
+    "no_rolling": ("no rolling resistance", no_rolling),
+    "stiff_x0.1": ("every stiffness x0.1", scaled(ALL, 0.1, ["stiffness"])),
+    "stiff_x10": ("every stiffness x10", scaled(ALL, 10, ["stiffness"])),
+    "stiff_x100": ("every stiffness x100", scaled(ALL, 100, ["stiffness"])),
+    "damping_x0.1": ("every damping x0.1", scaled(ALL, 0.1, ["damping"])),
+    "damping_x0.3": ("every damping x0.3", scaled(ALL, 0.3, ["damping"])),
+    "mu_d_equal": ("mu_d = mu_s (sliding and rolling)", equal_mu),
+    "N1024": ("1024 discs", setter(["particles", "count"], 1024)),
+    "N4096": ("4096 discs", setter(["particles", "count"], 4096)),
+    "I_1e-2": ("I = 1e-2", setter(["protocol", 1, "inertial_number"], 1e-2)),
+    "I_3e-4": ("I = 3e-4", setter(["protocol", 1, "inertial_number"], 3e-4)),
+    "I_1e-4": ("I = 1e-4", setter(["protocol", 1, "inertial_number"], 1e-4)),
+    "seed2": ("seed 2 (sample-to-sample spread)", setter(["seed"], 2)),
+    "seed3": ("seed 3 (sample-to-sample spread)", setter(["seed"], 3)),
+    "walls": ("walls: one row of touching mean-radius discs", walls()),
+    "walls_poly": ("walls: polydisperse wall discs", walls(wall_discs="polydisperse")),
+    "walls_big": ("walls: wall discs of radius R_max = 1", walls(wall_disc_radius=1.0)),
+    "walls_no_rolling": ("walls, no rolling resistance", both(walls(), no_rolling)),
+}, "readings": {
+    f"{reading}_{mu_c:g}": (f"mu_c = {mu_c:g}, reading {reading}", threshold(mu_c, **members))
+    for reading, members in READINGS.items() for mu_c in READING_MU_C[reading]
+}}
+
+
+def window_means(path):
+    """Means over strain >= WINDOW_START of the shear stage, with 3 standard errors."""
+    with h5py.File(path, "r") as f:
+        obs = f["observables"]
+        strain = obs["strain"]["value"][:]
+        stage = obs["stage_index"]["value"][:]
+        shear = stage == stage.max()
+        origin = strain[shear][0] if shear.any() else 0.0
+        keep = shear & (strain - origin >= WINDOW_START)
+        out = {"records": int(keep.sum())}
+        for name in COLUMNS:
+            if name not in obs:
+                continue
+            v = obs[name]["value"][:][keep]
+            if len(v) < 10:
+                out[name], out[name + "_err"] = float("nan"), float("nan")
+                continue
+            blocks = np.array([b.mean() for b in np.array_split(v, 10)])
+            out[name] = float(v.mean())
+            out[name + "_err"] = float(3 * blocks.std(ddof=1) / math.sqrt(len(blocks)))
+        return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("study", choices=list(STUDIES))
+    ap.add_argument("--bin", default="build/bin")
+    ap.add_argument("--out", default="docs/data", help="CSV and scenes (kept) go to OUT/STUDY")
+    ap.add_argument("--scratch", default="/tmp/shearcell-studies", help="trajectories")
+    ap.add_argument("--only", default="", help="comma-separated variant names (default: all)")
+    ap.add_argument("--list", action="store_true")
+    args = ap.parse_args()
+    variants = STUDIES[args.study]
+    out_dir = os.path.join(args.out, args.study)
+    scratch = os.path.join(args.scratch, args.study)
+    if args.list:
+        for k, (what, _) in variants.items():
+            print(f"{k:18s} {what}")
+        return 0
+    names = [n for n in args.only.split(",") if n] or list(variants)
+    unknown = [n for n in names if n not in variants]
+    if unknown:
+        print(f"run_study: unknown variant(s) {unknown}; --list shows them", file=sys.stderr)
+        return 2
+    os.makedirs(out_dir, exist_ok=True)
+    os.makedirs(scratch, exist_ok=True)
+    table = os.path.join(out_dir, f"{args.study}.csv")
+    done = set()
+    if os.path.exists(table):
+        with open(table) as f:
+            done = {row["variant"] for row in csv.DictReader(f)}
+    fields = (["variant", "what", "status", "steps", "wall_seconds", "dt_over_t_c", "records"]
+              + [c for n in COLUMNS for c in (n, n + "_err")] + ["command"])
+    for name in names:
+        if name in done:
+            print(f"{name}: already in {table}, skipped")
+            continue
+        what, change = variants[name]
+        scene = copy.deepcopy(BASE)
+        scene["name"] = f"{args.study}-{name}"
+        change(scene)
+        scene_path = os.path.join(out_dir, f"{name}.scene.json")
+        with open(scene_path, "w") as f:
+            json.dump(scene, f, indent=1)
+        traj = os.path.join(scratch, f"{name}.h5")
+        cmd = [os.path.join(args.bin, "shearcell"), "run", scene_path, "--out", traj]
+        print(f"{name}: {what}: {' '.join(cmd)}", flush=True)
+        t0 = time.time()
+        run = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        try:
+            summary = json.loads(run.stdout)
+        except json.JSONDecodeError:
+            summary = {"status": f"no summary (exit {run.returncode})"}
+        row = {"variant": name, "what": what, "status": summary.get("status"),
+               "steps": summary.get("steps"), "wall_seconds": round(time.time() - t0, 1),
+               "dt_over_t_c": summary.get("info", {}).get("dt_over_t_c"),
+               "command": " ".join(cmd)}
+        if summary.get("status") == "succeeded":
+            row.update(window_means(traj))
+        else:
+            row["records"] = 0
+            print(f"{name}: {summary.get('status')}: {summary.get('failure')}", flush=True)
+        new = not os.path.exists(table)
+        with open(table, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+            if new:
+                w.writeheader()
+            w.writerow(row)
+        print(f"{name}: mu*={row.get('mu_star')} +- {row.get('mu_star_err')} "
+              f"bulk={row.get('mu_star_bulk')} ({row['wall_seconds']} s)", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
