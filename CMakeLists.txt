@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
-project(shearcell VERSION 0.1.0 LANGUAGES C CXX)
+# The one version number of the project: VERSION at the root (the Python client's
+# __version__ is checked against it by a test).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION SHEARCELL_VERSION LIMIT_COUNT 1)
+project(shearcell VERSION ${SHEARCELL_VERSION} LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -54,3 +57,27 @@ add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)
+
+# Install: the two programs, the engine library and its headers, and a CMake package so
+# that another project can `find_package(shearcell)` and link `shearcell::core`.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(shearcell_core PROPERTIES EXPORT_NAME core)
+set_target_properties(shearcell_version PROPERTIES EXPORT_NAME version)
+set_target_properties(shearcell_warnings PROPERTIES EXPORT_NAME warnings)
+install(TARGETS shearcell_core shearcell_version shearcell_warnings EXPORT shearcellTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY core/include/shearcell DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.h")
+install(TARGETS shearcell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET shearcelld)
+  install(TARGETS shearcelld RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+set(SHEARCELL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/shearcell)
+install(EXPORT shearcellTargets NAMESPACE shearcell:: DESTINATION ${SHEARCELL_CMAKE_DIR})
+configure_package_config_file(cmake/shearcellConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/shearcellConfig.cmake INSTALL_DESTINATION ${SHEARCELL_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/shearcellConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/shearcellConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/shearcellConfigVersion.cmake DESTINATION ${SHEARCELL_CMAKE_DIR})

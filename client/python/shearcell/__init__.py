@@ -6,7 +6,7 @@ follow them. ``shearcell.trajectory`` (needs numpy and h5py) reads the H5MD file
 the client works on a bare interpreter.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 from . import errors  # noqa: E402  (the version must exist before transport imports it)
 from .errors import *  # noqa: E402,F401,F403  (the exception classes: errors.__all__)
