@@ -7,6 +7,7 @@ mu0.png: mu*(mu_c = 0) for each variant of the model, with the paper's 0.249.
 readings.png: mu*(mu_c) for each reading of the threshold, with the paper's fit.
 readings_blocked.png: blocked fraction and <|omega|>/gamma_dot against mu_c.
 Only what the tables hold is drawn; a missing table is skipped with a message.
+--markdown prints the tables of docs/reproduction.md from the same CSVs.
 """
 import argparse
 import csv
@@ -112,11 +113,42 @@ def mean_d(_row):
     return 2 * 0.25 * 1.0 * math.log(4) / 0.75
 
 
+def fmt(r, key, digits=3):
+    v, e = number(r, key), number(r, key + "_err")
+    if math.isnan(v):
+        return "–"
+    return f"{v:.{digits}f} ± {e:.{digits}f}" if not math.isnan(e) else f"{v:.{digits}f}"
+
+
+def markdown(mu0, readings):
+    if mu0:
+        print("| variant | what | μ* (wall or bulk) | μ*_bulk | q/p | ν (bulk) | z | z no rattlers | a | ⟨\\|ω\\|⟩ | wall s |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
+        for r in mu0:
+            print(f"| {r['variant']} | {r['what']} | {fmt(r, 'mu_star')} | {fmt(r, 'mu_star_bulk')} | "
+                  f"{fmt(r, 'q_over_p')} | {fmt(r, 'solid_fraction_bulk')} | {fmt(r, 'coordination', 2)} | "
+                  f"{fmt(r, 'coordination_no_rattlers', 2)} | {fmt(r, 'anisotropy')} | "
+                  f"{number(r, 'mean_abs_omega'):.4f} | {r['wall_seconds']} |")
+        print()
+    if readings:
+        print("| run | μ* | blocked fraction | ⟨\\|ω\\|⟩ | q/p | z | a |")
+        print("|---|---|---|---|---|---|---|")
+        for r in readings:
+            print(f"| {r['variant']} | {fmt(r, 'mu_star')} | {number(r, 'blocked_fraction'):.2f} | "
+                  f"{number(r, 'mean_abs_omega'):.4f} | {fmt(r, 'q_over_p')} | "
+                  f"{fmt(r, 'coordination', 2)} | {fmt(r, 'anisotropy')} |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", default="docs/data")
     ap.add_argument("--out", default="docs/figures")
+    ap.add_argument("--markdown", action="store_true", help="print the tables, draw nothing")
     args = ap.parse_args()
+    if args.markdown:
+        paths = [os.path.join(args.data, s, s + ".csv") for s in ("mu0", "readings")]
+        markdown(*[rows(p) if os.path.exists(p) else [] for p in paths])
+        return 0
     os.makedirs(args.out, exist_ok=True)
     mu0 = os.path.join(args.data, "mu0", "mu0.csv")
     base = None

@@ -31,9 +31,14 @@ import h5py
 import numpy as np
 
 WINDOW_START = 0.3
-COLUMNS = ["mu_star", "mu_star_bulk", "q_over_p", "solid_fraction", "solid_fraction_bulk",
+COLUMNS = ["mu_star", "mu_star_bulk", "q_over_p", "p", "solid_fraction", "solid_fraction_bulk",
            "coordination", "coordination_no_rattlers", "coordination_free", "anisotropy",
-           "sliding_fraction", "mean_abs_omega", "inertial_number"]
+           "sliding_fraction", "blocked_fraction", "mean_abs_omega", "stress_antisymmetric",
+           "inertial_number"]
+FIELDS = (["variant", "what", "status", "steps", "wall_seconds", "dt_over_t_c", "records"]
+          + [c for n in COLUMNS for c in (n, n + "_err")]
+          + ["coordination_before_shear", "coordination_no_rattlers_before_shear",
+             "solid_fraction_bulk_before_shear", "profile_slope", "profile_residual", "command"])
 
 BASE = {
     "name": "base",
@@ -94,6 +99,13 @@ def no_rolling(scene):
     del scene["contact"]["rolling"]
 
 
+def rolling_mu(mu):
+    def change(scene):
+        scene["contact"]["rolling"]["mu_static"] = mu
+        scene["contact"]["rolling"]["mu_dynamic"] = 0.8 * mu
+    return change
+
+
 def equal_mu(scene):
     scene["contact"]["tangential"]["mu_dynamic"] = scene["contact"]["tangential"]["mu_static"]
     scene["contact"]["rolling"]["mu_dynamic"] = scene["contact"]["rolling"]["mu_static"]
@@ -137,10 +149,59 @@ STUDIES = {"mu0": {
     "walls_poly": ("walls: polydisperse wall discs", walls(wall_discs="polydisperse")),
     "walls_big": ("walls: wall discs of radius R_max = 1", walls(wall_disc_radius=1.0)),
     "walls_no_rolling": ("walls, no rolling resistance", both(walls(), no_rolling)),
+    "rolling_mu_0.04": ("rolling mu_r = 0.04 (0.1 of mu_s)", rolling_mu(0.04)),
+    "rolling_mu_0.02": ("rolling mu_r = 0.02", rolling_mu(0.02)),
+    "no_rolling_damping_x0.1": ("no rolling, every damping x0.1",
+                                both(no_rolling, scaled(["normal", "tangential"], 0.1, ["damping"]))),
+    "N1024_no_rolling": ("1024 discs, no rolling resistance",
+                         both(setter(["particles", "count"], 1024), no_rolling)),
 }, "readings": {
     f"{reading}_{mu_c:g}": (f"mu_c = {mu_c:g}, reading {reading}", threshold(mu_c, **members))
     for reading, members in READINGS.items() for mu_c in READING_MU_C[reading]
+} | {
+    # omega_only acts as a rotational viscosity T dt / J: its plateau should move with dt.
+    f"omega_only_0.5_dt{fraction:g}": (f"mu_c = 0.5, omega_only, dt_fraction {fraction:g}",
+                                       both(threshold(0.5, reset="omega_only"),
+                                            setter(["integration", "dt_fraction"], fraction)))
+    for fraction in (0.005, 0.05)
 }}
+
+
+def profile_line(f, steps_after):
+    """Walls only: slope and rms residual of a line through the mean horizontal translation
+    Delta x(y) / Delta x_top against y/L_z (the paper's figure meanNetTrans), over the pairs
+    of successive frames whose first step is at least steps_after, in 10 bins of y. A
+    translation averages the velocity fluctuations a snapshot has. Slope 1 is homogeneous
+    shear; below 1 the wall layers slip. Computed from the stored frames, apart from the
+    service's analysis. NaN for Lees-Edwards (homogeneous by construction)."""
+    discs = f["particles/discs"]
+    cell = discs["cell"]["value"]
+    names = [c.decode() if isinstance(c, bytes) else c for c in cell.attrs["columns"]]
+    col = {n: k for k, n in enumerate(names)}
+    free = discs["kind"][:] == 0
+    steps = discs["cell"]["step"][:]
+    sums, counts = np.zeros(10), np.zeros(10)
+    for k in range(len(steps) - 1):
+        a, b = cell[k], cell[k + 1]
+        if steps[k] < steps_after or not a[col["top_y"]] > a[col["bottom_y"]]:
+            continue
+        lx, length = a[col["lx"]], a[col["top_y"]] - a[col["bottom_y"]]
+        top = b[col["top_x"]] - a[col["top_x"]]
+        if not top:
+            continue
+        pa, pb = discs["position"]["value"][k][free], discs["position"]["value"][k + 1][free]
+        dx = np.mod(pb[:, 0] - pa[:, 0] + 0.5 * lx, lx) - 0.5 * lx
+        y = (pa[:, 1] - a[col["bottom_y"]]) / length
+        bins = np.clip((y * 10).astype(int), 0, 9)
+        np.add.at(sums, bins, dx / top)
+        np.add.at(counts, bins, 1)
+    keep = counts > 0
+    if keep.sum() < 2:
+        return float("nan"), float("nan")
+    x = (np.arange(10)[keep] + 0.5) / 10
+    yv = sums[keep] / counts[keep]
+    slope, intercept = np.polyfit(x, yv, 1)
+    return float(slope), float(np.sqrt(np.mean((yv - (slope * x + intercept)) ** 2)))
 
 
 def window_means(path):
@@ -153,6 +214,13 @@ def window_means(path):
         origin = strain[shear][0] if shear.any() else 0.0
         keep = shear & (strain - origin >= WINDOW_START)
         out = {"records": int(keep.sum())}
+        pre = ~shear
+        for name in ("coordination", "coordination_no_rattlers", "solid_fraction_bulk"):
+            if name in obs and pre.any():
+                out[name + "_before_shear"] = float(obs[name]["value"][:][pre][-1])
+        steps = obs["strain"]["step"][:]
+        if keep.any():
+            out["profile_slope"], out["profile_residual"] = profile_line(f, steps[keep][0])
         for name in COLUMNS:
             if name not in obs:
                 continue
@@ -166,6 +234,24 @@ def window_means(path):
         return out
 
 
+def recompute(table, scratch):
+    with open(table) as f:
+        old = list(csv.DictReader(f))
+    for row in old:
+        traj = os.path.join(scratch, f"{row['variant']}.h5")
+        if row.get("status") == "succeeded" and os.path.exists(traj):
+            row.update(window_means(traj))
+        else:
+            print(f"run_study: {row['variant']}: no trajectory at {traj}, row kept", file=sys.stderr)
+    with open(table + ".tmp", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(old)
+    os.replace(table + ".tmp", table)
+    print(f"run_study: {len(old)} rows of {table} recomputed")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("study", choices=list(STUDIES))
@@ -174,6 +260,8 @@ def main():
     ap.add_argument("--scratch", default="/tmp/shearcell-studies", help="trajectories")
     ap.add_argument("--only", default="", help="comma-separated variant names (default: all)")
     ap.add_argument("--list", action="store_true")
+    ap.add_argument("--recompute", action="store_true",
+                    help="rewrite the CSV's means from the kept trajectories (after COLUMNS grew)")
     args = ap.parse_args()
     variants = STUDIES[args.study]
     out_dir = os.path.join(args.out, args.study)
@@ -194,8 +282,8 @@ def main():
     if os.path.exists(table):
         with open(table) as f:
             done = {row["variant"] for row in csv.DictReader(f)}
-    fields = (["variant", "what", "status", "steps", "wall_seconds", "dt_over_t_c", "records"]
-              + [c for n in COLUMNS for c in (n, n + "_err")] + ["command"])
+    if args.recompute:
+        return recompute(table, scratch)
     for name in names:
         if name in done:
             print(f"{name}: already in {table}, skipped")
@@ -227,7 +315,7 @@ def main():
             print(f"{name}: {summary.get('status')}: {summary.get('failure')}", flush=True)
         new = not os.path.exists(table)
         with open(table, "a", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+            w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
             if new:
                 w.writeheader()
             w.writerow(row)

@@ -1,5 +1,6 @@
 #include "shearcell/analysis/run_analysis.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -239,6 +240,58 @@ TEST(RunAnalysis, AProfileThatSlipsAtTheWallsIsNotHomogeneous) {
     EXPECT_EQ(v.reason.empty(), slope == 1.0) << v.reason;
     const auto j = to_json(a.finish());
     EXPECT_EQ(j["velocity_profile"]["homogeneous"].get<bool>(), slope == 1.0);
+  }
+}
+
+TEST(RunAnalysis, TranslationProfileOfABandIsNotHomogeneous) {
+  // 300 discs between walls, fixed heights; between frames each moves by the top wall's
+  // shift times f(y/L): affine (f = y) or a band in the middle (f a steep ramp around 0.5).
+  for (const bool band : {false, true}) {
+    RunAnalysis a;
+    SyntheticSeries flat{[](double) { return 0.2; }, [](double) { return 1.0; },
+                         [](double) { return 0.3; }, 0.002, 0.0};
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    std::vector<double> x0(300), yl(300);
+    for (std::size_t k = 0; k < x0.size(); ++k) {
+      x0[k] = 20 * u(rng);
+      yl[k] = u(rng);
+    }
+    const auto f = [&](double y) { return band ? std::clamp((y - 0.4) / 0.2, 0.0, 1.0) : y; };
+    int frame = 0;
+    for (const auto& r : synthetic_records(flat, 100, 1.0, 3)) {
+      a.add_record(r);
+      if (r.step % 5 != 0) continue;
+      DiscState d;
+      CellState cell;
+      cell.lx = 20;
+      cell.bottom_y = 0;
+      cell.top_y = 10;
+      cell.top_vx = 1;
+      cell.top_x = 3.0 * frame;
+      for (std::size_t k = 0; k < x0.size(); ++k) {
+        const double x = x0[k] + 3.0 * frame * f(yl[k]) + noise(rng);
+        d.add(x - 20 * std::floor(x / 20), 10 * yl[k], 0.5, 1.0, DiscKind::free);
+      }
+      const Frame fr{frame, r.step, r.time, d, cell, nullptr};
+      a.add_frame(fr, r);
+      ++frame;
+    }
+    const AnalysisSummary s = a.finish();
+    const VelocityProfile& t = s.translation_profile;
+    ASSERT_GT(t.frames, 5);
+    if (band) {
+      EXPECT_GT(t.slope, 1.2);  // a ramp fitted by a line: steeper than the affine profile
+      EXPECT_GT(t.residual, 0.1);
+      EXPECT_FALSE(t.homogeneous);
+      EXPECT_NE(t.reason.find("shear band"), std::string::npos) << t.reason;
+    } else {
+      EXPECT_NEAR(t.slope, 1.0, 0.02);
+      EXPECT_LT(t.residual, 0.02);
+      EXPECT_TRUE(t.homogeneous) << t.reason;
+    }
+    EXPECT_EQ(s.velocity_profile.homogeneous, t.homogeneous);  // the verdict is repeated
   }
 }
 

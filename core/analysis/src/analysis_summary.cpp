@@ -61,6 +61,14 @@ nlohmann::json to_json(const AnalysisSummary& s) {
                         {"slope", number(s.velocity_profile.slope)},
                         {"residual", number(s.velocity_profile.residual)},
                         {"homogeneous", s.velocity_profile.homogeneous}}},
+                      {"translation_profile",
+                       {{"y_over_l", numbers(s.translation_profile.y_over_l)},
+                        {"dx_over_dx_top", numbers(s.translation_profile.vx_over_v)},
+                        {"frames", s.translation_profile.frames},
+                        {"over", s.translation_profile.over},
+                        {"slope", number(s.translation_profile.slope)},
+                        {"residual", number(s.translation_profile.residual)},
+                        {"homogeneous", s.translation_profile.homogeneous}}},
                       {"transient_hardness", number(s.transient_hardness)},
                       {"peak_q_over_p", number(s.peak_q_over_p)}};
   if (!s.transient_reason.empty()) j["transient_reason"] = s.transient_reason;

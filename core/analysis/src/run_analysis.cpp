@@ -60,10 +60,11 @@ const std::vector<std::string>& averaged_observables() {
 
 struct RunAnalysis::Impl {
   explicit Impl(const AnalysisOptions& o)
-      : options(o), forces(o.max_chunks), velocity(o.max_chunks) {}
+      : options(o), forces(o.max_chunks), velocity(o.max_chunks), translation(o.max_chunks) {}
 
   double sheared() const { return shear.empty() ? 0.0 : shear.back().strain - origin_strain; }
   void transient(AnalysisSummary& s, const CriticalStateWindow& w) const;
+  void add_translation(const Frame& frame, double strain);
 
   AnalysisOptions options;
   mutable std::mutex mutex;
@@ -77,6 +78,14 @@ struct RunAnalysis::Impl {
   double origin_strain = 0, origin_q_over_p = 0;
   StrainChunks<ForceSet> forces;
   StrainChunks<VelocityProfileBins> velocity;
+  // Walls: the horizontal translation of each disc between successive shear frames over
+  // the top wall's, binned by the disc's height at the first (the paper's meanNetTrans).
+  StrainChunks<VelocityProfileBins> translation;
+  struct LastFrame {
+    bool valid = false;
+    std::vector<double> x, y;  ///< by disc id; NaN for ids that are not free discs
+    double top_x = 0, lx = 0, bottom_y = 0, gap = 0;
+  } last_frame;
 };
 
 RunAnalysis::RunAnalysis() : RunAnalysis(AnalysisOptions{}) {}
@@ -137,6 +146,41 @@ void RunAnalysis::add_frame(const Frame& frame, const ObservableRecord& last_rec
   bins.add_frame_count(1);
   std::lock_guard lock(impl_->mutex);
   impl_->velocity.add(last_record.strain, std::move(bins));
+  if (walls) impl_->add_translation(frame, last_record.strain);
+}
+
+void RunAnalysis::Impl::add_translation(const Frame& frame, double strain) {
+  const CellState& cell = frame.cell;
+  const DiscState& d = frame.discs;
+  LastFrame& last = last_frame;
+  const double top_shift = cell.top_x - last.top_x;
+  if (last.valid && std::abs(top_shift) > 0 && std::isfinite(top_shift)) {
+    VelocityProfileBins bins(options.velocity_bins);
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const auto id = static_cast<std::size_t>(d.id[i]);
+      if (d.kind[i] != DiscKind::free || id >= last.x.size() || std::isnan(last.x[id])) continue;
+      double dx = d.x[i] - last.x[id];
+      dx -= last.lx * std::round(dx / last.lx);  // periodic in x: the shorter way
+      bins.add((last.y[id] - last.bottom_y) / last.gap, dx / top_shift);
+    }
+    bins.add_frame_count(1);
+    translation.add(strain, std::move(bins));
+  }
+  std::size_t ids = 0;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    ids = std::max(ids, static_cast<std::size_t>(d.id[i]) + 1);
+  last.x.assign(ids, std::numeric_limits<double>::quiet_NaN());
+  last.y.assign(ids, 0.0);
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (d.kind[i] != DiscKind::free) continue;
+    last.x[static_cast<std::size_t>(d.id[i])] = d.x[i];
+    last.y[static_cast<std::size_t>(d.id[i])] = d.y[i];
+  }
+  last.top_x = cell.top_x;
+  last.lx = cell.lx;
+  last.bottom_y = cell.bottom_y;
+  last.gap = cell.top_y - cell.bottom_y;
+  last.valid = true;
 }
 
 double RunAnalysis::sheared_strain() const {
@@ -318,7 +362,23 @@ AnalysisSummary RunAnalysis::finish() const {
   s.velocity_profile =
       m.velocity.merged_from(from, VelocityProfileBins(m.options.velocity_bins)).profile();
   s.velocity_profile.over = over;
-  judge_homogeneity(s.velocity_profile, m.options);
+  s.translation_profile =
+      m.translation.merged_from(from, VelocityProfileBins(m.options.velocity_bins)).profile();
+  s.translation_profile.over = over;
+  // Homogeneity is judged on the translations where there are any (walls): a frame's
+  // velocities carry the grains' fluctuations, which a translation averages out.
+  if (s.translation_profile.frames > 0) {
+    judge_homogeneity(s.translation_profile, m.options);
+    s.velocity_profile.slope = s.velocity_profile.residual =
+        std::numeric_limits<double>::quiet_NaN();
+    s.velocity_profile.homogeneous = s.translation_profile.homogeneous;
+    s.velocity_profile.reason = s.translation_profile.reason;
+  } else {
+    judge_homogeneity(s.velocity_profile, m.options);
+    s.translation_profile.slope = s.translation_profile.residual =
+        std::numeric_limits<double>::quiet_NaN();
+    s.translation_profile.reason = "no successive shear frames between walls";
+  }
   if (m.have_pre) {
     m.pre_record.for_each_scalar([&](const char* key, double v) {
       for (const char* name :

@@ -55,6 +55,10 @@ struct AnalysisSummary {
   std::map<std::string, double> before_shear;
   Distribution normal_force, tangential_force, rolling_torque;
   VelocityProfile velocity_profile;
+  /// Walls: <Delta x>(y) / Delta x_top between successive frames (the paper's mean net
+  /// translation), in the same fields (vx_over_v holds Delta x / Delta x_top). Homogeneity
+  /// is judged on it when it has frames; velocity_profile then repeats the verdict.
+  VelocityProfile translation_profile;
   double transient_hardness = 0;  ///< slope d(q/p)/d(strain) before the peak; NaN if unknown
   double peak_q_over_p = 0;       ///< NaN without shear records
   std::string transient_reason;   ///< set when transient_hardness is NaN
