@@ -61,6 +61,8 @@ def reading_series(table, base):
     series = {}
     for r in table:
         name = r["variant"]
+        if "_dt" in name:  # the dt check of omega_only: not a point of a mu_c series
+            continue
         reading, _, mu_c = name.rpartition("_")
         series.setdefault(reading, []).append((float(mu_c), r))
     if base:
