@@ -717,4 +717,8 @@ x-problem-types:
   queue-full: {status: 503, title: The job queue is full}
   too-many-streams: {status: 503, title: Too many concurrent streams}
   shutting-down: {status: 503, title: The service is shutting down}
+  insufficient-storage: {status: 507, title: "The data directory's disk is full"}
+  storage-unavailable: {status: 503, title: The job store cannot be written}
+  read-only: {status: 503, title: The service is in read-only degraded mode}
+  too-many-connections: {status: 503, title: Too many connections from one address}
   internal: {status: 500, title: Internal error}

@@ -7,14 +7,12 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace shearcell::server {
 namespace {
-std::runtime_error sys_error(const std::string& what, const std::string& path) {
-  return std::runtime_error(what + " " + path + ": " + std::strerror(errno));
+StoreError sys_error(const std::string& what, const std::string& path, int code = errno) {
+  return StoreError(what + " " + path + ": " + std::strerror(code), code);
 }
 
 bool write_all(int fd, const char* data, std::size_t size) {
@@ -36,12 +34,29 @@ void DurableFile::write_atomic(const std::string& path, const std::string& conte
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw sys_error("cannot create", tmp);
   if (!write_all(fd, content.data(), content.size()) || ::fsync(fd) != 0) {
+    const int code = errno;
     ::close(fd);
-    throw sys_error("cannot write", tmp);
+    ::unlink(tmp.c_str());  // a full disk must not leave *.tmp files behind
+    throw sys_error("cannot write", tmp, code);
   }
   ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) throw sys_error("cannot rename onto", path);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int code = errno;
+    ::unlink(tmp.c_str());
+    throw sys_error("cannot rename onto", path, code);
+  }
   fsync_dir(std::filesystem::path(path).parent_path().string());
+}
+
+void DurableFile::overwrite_in_place(const std::string& path, const std::string& content) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+  if (fd < 0) throw sys_error("cannot open", path);
+  if (!write_all(fd, content.data(), content.size()) || ::fsync(fd) != 0) {
+    const int code = errno;
+    ::close(fd);
+    throw sys_error("cannot write", path, code);
+  }
+  ::close(fd);
 }
 
 void DurableFile::fsync_dir(const std::string& dir) {
@@ -54,15 +69,28 @@ void DurableFile::fsync_dir(const std::string& dir) {
 void DurableFile::make_dir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create directory " + dir + ": " + ec.message());
+  if (ec) throw StoreError("cannot create directory " + dir + ": " + ec.message(), ec.value());
 }
 
 bool DurableFile::read(const std::string& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  out = ss.str();
+  out.clear();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int saved = errno;
+      ::close(fd);
+      errno = saved;
+      return false;
+    }
+    if (n == 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  errno = 0;
   return true;
 }
 
@@ -77,30 +105,37 @@ std::uint64_t DurableFile::tree_size(const std::string& dir) {
   return total;
 }
 
+bool AppendFile::append_to(const std::string& path, const std::string& data, bool sync) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) return false;
+  bool ok = write_all(fd, data.data(), data.size());
+  if (ok && sync) ok = ::fdatasync(fd) == 0;
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  return ok;
+}
+
 AppendFile::AppendFile(const std::string& path) {
   open(path);
 }
-AppendFile::~AppendFile() {
-  close();
-}
 
 bool AppendFile::open(const std::string& path) {
-  close();
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  return fd_ >= 0;
+  path_ = path;
+  return append_to(path_, "", false);
 }
 
 bool AppendFile::append(const std::string& data) {
-  return fd_ >= 0 && write_all(fd_, data.data(), data.size());
+  return !path_.empty() && append_to(path_, data, false);
 }
 
 void AppendFile::sync() {
-  if (fd_ >= 0) ::fdatasync(fd_);
+  // fdatasync flushes the file, whichever descriptor names it.
+  if (!path_.empty()) append_to(path_, "", true);
 }
 
 void AppendFile::close() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
+  path_.clear();
 }
 
 }  // namespace shearcell::server

@@ -97,6 +97,68 @@ void drain_body(const Request& req, const httplib::ContentReader& reader) {
   if (has_body(req)) reader([](const char*, std::size_t) { return true; });
 }
 
+// The JSON Pointer of the value the parser stopped at (for errors the parser raises
+// while reading a value, such as a number beyond double): a SAX pass that tracks the path.
+class PointerTracker : public nlohmann::json::json_sax_t {
+ public:
+  std::string pointer;
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override {
+    enter();
+    frames_.push_back({true, "", -1});
+    return true;
+  }
+  bool key(string_t& k) override {
+    frames_.back().key = k;
+    return true;
+  }
+  bool end_object() override { return leave(); }
+  bool start_array(std::size_t) override {
+    enter();
+    frames_.push_back({false, "", -1});
+    return true;
+  }
+  bool end_array() override { return leave(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::json::exception&) override {
+    enter();
+    nlohmann::json::json_pointer p;
+    for (const auto& f : frames_) p /= f.object ? f.key : std::to_string(f.index);
+    pointer = p.to_string();
+    return false;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::string key;
+    long index;
+  };
+  void enter() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  bool value() {
+    enter();
+    return true;
+  }
+  bool leave() {
+    frames_.pop_back();
+    return true;
+  }
+  std::vector<Frame> frames_;
+};
+
+std::string pointer_at_parse_error(const std::string& text) {
+  PointerTracker tracker;
+  nlohmann::json::sax_parse(text, &tracker);
+  return tracker.pointer;
+}
+
 // Reads the body itself (content reader) so that a form content type is not parsed as a
 // form by the library (which refuses such bodies beyond 8 KiB), then parses JSON.
 // `what` names the expected document in the messages ("a scene", "a sweep").
@@ -153,6 +215,16 @@ bool read_json_body(const Request& req, Response& res, const httplib::ContentRea
   }
   try {
     doc = nlohmann::json::parse(body);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double (1e400): say where it is.
+    const std::string pointer = pointer_at_parse_error(body);
+    Problem p = Problem::make(400, "malformed-json",
+                              "a number is too large for a double at " +
+                                  (pointer.empty() ? std::string("the top level") : pointer) +
+                                  " (" + e.what() + "); numbers must be finite doubles");
+    p.errors.push_back({pointer, "number out of range (beyond ±1.8e308)"});
+    p.send(res);
+    return false;
   } catch (const nlohmann::json::parse_error& e) {
     if (json_type) {
       send_problem(res, 400, "malformed-json", e.what());
@@ -233,8 +305,12 @@ void HttpApi::install(httplib::Server& server) {
     if (config_.token.empty() || req.path == "/healthz")
       return httplib::Server::HandlerResponse::Unhandled;
     const std::string auth = req.get_header_value("Authorization");
-    const std::string want = "Bearer " + config_.token;
-    if (!constant_time_equal(auth, want)) {
+    // RFC 7235: the scheme is case-insensitive ("bearer" is "Bearer").
+    const auto space = auth.find(' ');
+    const bool bearer = space != std::string::npos && lower(auth.substr(0, space)) == "bearer";
+    const auto token_at = bearer ? auth.find_first_not_of(' ', space) : std::string::npos;
+    const std::string token = token_at == std::string::npos ? "" : auth.substr(token_at);
+    if (!bearer || !constant_time_equal(token, config_.token)) {
       send_problem(res, 401, "unauthorized",
                    auth.empty() ? "this service needs Authorization: Bearer <token>"
                                 : "the bearer token is wrong");
@@ -321,6 +397,14 @@ void HttpApi::install(httplib::Server& server) {
       p.send(res);
       return;
     }
+    if (auto storage = jobs_.storage_problem_now()) {
+      Problem p =
+          Problem::make(503, storage->slug == "read-only" ? "read-only" : "storage-unavailable",
+                        "not ready: " + storage->detail);
+      p.retry_after_s = storage->retry_after_s;
+      p.send(res);
+      return;
+    }
     send_json(res, 200, {{"status", "ready"}});
   });
   server.Get("/metrics", [this](const Request&, Response& res) {
@@ -347,9 +431,14 @@ void HttpApi::install(httplib::Server& server) {
                 {{"max_queue", config_.max_queue},
                  {"max_particles", config_.max_particles},
                  {"max_steps", config_.max_steps},
+                 {"max_scene_steps", config_.max_scene_steps},
+                 {"max_output_bytes", config_.max_output_bytes},
+                 {"max_job_seconds", config_.max_job_seconds},
                  {"max_body_bytes", config_.max_body_bytes},
                  {"max_streams", config_.max_streams},
                  {"http_threads", config_.http_threads},
+                 {"header_timeout_s", config_.header_timeout_s},
+                 {"max_connections_per_client", config_.max_connections_per_client},
                  {"max_wait_s", config_.max_wait_s},
                  {"heartbeat_s", config_.heartbeat_s},
                  {"retain_days", config_.retain_days},
@@ -507,6 +596,11 @@ void HttpApi::install(httplib::Server& server) {
             if (ended) sink.done();
             return true;
           }
+          // A cursor at or past the end of a finished job: nothing more will come.
+          if (job->events.has_end() && *cursor >= job->events.last_seq()) {
+            sink.done();
+            return true;
+          }
           // Block (never spin) until an event, a heartbeat, or the shutdown.
           while (!stopping_.load()) {
             if (job->events.wait_beyond(*cursor, std::chrono::milliseconds(200))) return true;
@@ -558,7 +652,7 @@ void HttpApi::install(httplib::Server& server) {
     JobState state;
     {
       std::lock_guard lock(job->mutex);
-      summary = job->summary;
+      summary = job->summary_locked();
       live = job->analysis;
       state = job->state;
     }

@@ -1,6 +1,7 @@
 #include "shearcell/server/job.h"
 
 #include <chrono>
+#include <filesystem>
 
 namespace shearcell::server {
 namespace {
@@ -28,9 +29,33 @@ nlohmann::json Job::status_locked() const {
           {"packing_path", packing_path},
           {"progress", progress},
           {"error", error},
-          {"summary", summary},
+          {"summary", summary_locked()},
           {"resumes", resumes},
           {"interrupted", interrupted}};
+}
+
+void Job::release_finished_locked() {
+  events.release();
+  scene_doc = nlohmann::json();
+  scene = Scene{};
+  summary = nlohmann::json();
+  summary_on_disk = true;
+}
+
+nlohmann::json Job::summary_locked() const {
+  if (!summary_on_disk) return summary;
+  std::string text;
+  if (!DurableFile::read((std::filesystem::path(dir) / "status.json").string(), text)) return {};
+  auto doc = nlohmann::json::parse(text, nullptr, false);
+  return doc.is_object() ? doc.value("summary", nlohmann::json()) : nlohmann::json();
+}
+
+nlohmann::json Job::scene_document_locked() const {
+  if (!scene_doc.is_null()) return scene_doc;
+  std::string text;
+  if (!DurableFile::read((std::filesystem::path(dir) / "scene.json").string(), text)) return {};
+  auto doc = nlohmann::json::parse(text, nullptr, false);
+  return doc.is_discarded() ? nlohmann::json() : doc;
 }
 
 JobState Job::current_state() const {
@@ -69,8 +94,8 @@ nlohmann::json Job::to_json(bool full) const {
                         {"trajectory", base + "/trajectory"},
                         {"analysis", base + "/analysis"}}}};
   if (full) {
-    j["scene"] = scene_doc;
-    j["summary"] = summary;
+    j["scene"] = scene_document_locked();
+    j["summary"] = summary_locked();
   }
   return j;
 }

@@ -1,14 +1,17 @@
 #include "shearcell/server/job_manager.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
+#include <set>
 
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/id_generator.h"
 #include "shearcell/server/job_runner.h"
+#include "shearcell/work_estimate.h"
 
 namespace shearcell::server {
 namespace {
@@ -67,6 +70,30 @@ JobManager::JobManager(const ServerConfig& config, JobStore& store, Metrics& met
     : config_(config), store_(store), metrics_(metrics) {}
 
 JobManager::~JobManager() = default;
+
+void JobManager::set_read_only(const std::string& reason) {
+  read_only_reason_ = reason;
+}
+
+bool JobManager::read_only() const {
+  return !read_only_reason_.empty();
+}
+
+std::optional<Problem> JobManager::storage_problem_now() const {
+  if (read_only()) {
+    Problem p = Problem::make(503, "read-only",
+                              "the service started read-only because " + read_only_reason_ +
+                                  "; jobs can be listed and downloaded. Free space or fix the "
+                                  "data directory, then restart the daemon");
+    p.retry_after_s = 60;
+    return p;
+  }
+  constexpr std::uint64_t kMinFreeBytes = 1u << 20;
+  const std::uint64_t free = store_.free_bytes();
+  if (free >= kMinFreeBytes) return std::nullopt;
+  return storage_problem(ENOSPC, "the data directory " + store_.data_dir() + " has " +
+                                     std::to_string(free) + " bytes free");
+}
 
 Problem JobManager::not_found(const std::string& id) {
   if (!IdGenerator::valid(id, 'j'))
@@ -144,6 +171,7 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
     if (errors.empty()) errors.push_back({prefix, "the scene could not be read"});
     return invalid(std::move(errors));
   }
+  if (auto problem = work_limit_problem(*parsed.scene, prefix)) return problem;
   out.doc = doc;
   out.scene = std::move(*parsed.scene);
   out.packing_path.clear();
@@ -161,6 +189,35 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
       return invalid({{ptr, "job " + src + " has no final checkpoint"}});
     out.packing_path = ckpt;
     out.scene.particles.from_file = ckpt;
+  }
+  return std::nullopt;
+}
+
+std::optional<Problem> JobManager::work_limit_problem(const Scene& scene,
+                                                      const std::string& prefix) const {
+  const WorkEstimate work = estimate_work(scene);
+  auto sci = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return std::string(buf);
+  };
+  if (work.steps > config_.max_scene_steps) {
+    return limit_problem(
+        "max_scene_steps", config_.max_scene_steps,
+        prefix + "/protocol/" + std::to_string(work.busiest_stage),
+        "the scene needs an estimated " + sci(work.steps) + " steps (stage " +
+            std::to_string(work.busiest_stage) + ": " + work.busiest_stage_reason +
+            "), beyond the service's limit of " + sci(config_.max_scene_steps) +
+            " (--max-scene-steps); shorten the protocol or run it with the shearcell CLI");
+  }
+  if (work.output_bytes > config_.max_output_bytes) {
+    return limit_problem(
+        "max_output_bytes", config_.max_output_bytes, prefix + "/output",
+        "the scene would write an estimated " + sci(work.output_bytes) + " bytes (" +
+            sci(work.disc_count) + " discs; most in stage " +
+            std::to_string(work.largest_output_stage) + "), beyond the service's limit of " +
+            sci(config_.max_output_bytes) +
+            " bytes (--max-output-bytes); write frames and observables less often");
   }
   return std::nullopt;
 }
@@ -218,10 +275,16 @@ ApiResult JobManager::submit(const nlohmann::json& body, const std::string& key)
     p.retry_after_s = 5;
     return ApiResult::fail(p);
   }
+  if (auto problem = storage_problem_now()) return ApiResult::fail(*problem);
   PreparedScene prepared;
   if (auto problem = prepare(scene_doc, prefix, prepared)) return ApiResult::fail(*problem);
   if (free_slots() == 0) return ApiResult::fail(queue_full_problem());
-  std::shared_ptr<Job> job = create(std::move(prepared), tags, "", key, hash);
+  std::shared_ptr<Job> job;
+  try {
+    job = create(std::move(prepared), tags, "", key, hash);
+  } catch (const StoreError& e) {
+    return ApiResult::fail(storage_problem(e.os_error(), e.what()));
+  }
   if (!job) return ApiResult::fail(queue_full_problem());
   ApiResult r = ApiResult::ok(201, job->to_json(true));
   r.headers["Location"] = "/v1/jobs/" + job->id;
@@ -235,13 +298,16 @@ JobSpec JobManager::spec_for(const Job& job) const {
   spec.scene_json = job.scene_doc.dump();
   spec.job_dir = job.dir;
   spec.packing_path = job.packing_path;
+  spec.max_seconds = config_.max_job_seconds;
+  spec.max_disk = config_.max_disk;
+  spec.store_dir = store_.data_dir();
   return spec;
 }
 
 std::shared_ptr<Job> JobManager::create(PreparedScene prepared,
                                         std::map<std::string, std::string> tags,
                                         const std::string& sweep_id, const std::string& key,
-                                        const std::string& body_hash) {
+                                        const std::string& body_hash, bool enqueue_now) {
   const std::string id = IdGenerator::next('j');
   auto job = std::make_shared<Job>(id, store_.job_dir(id));
   job->scene_doc = std::move(prepared.doc);
@@ -254,13 +320,21 @@ std::shared_ptr<Job> JobManager::create(PreparedScene prepared,
   job->created_at = rfc3339_now();
   job->created_unix = now_unix();
   store_.create(*job);
-  append_event(*job, "state", {{"state", "queued"}}, true);
+  try {
+    // The first event is the creation's commit mark: recover() drops a queued job
+    // without it (a crash came between the folder and this line; nobody was answered).
+    append_event(*job, "state", {{"state", "queued"}}, true);
+  } catch (...) {
+    store_.remove(id);
+    throw;
+  }
   append_log(*job, "queued");
   {
     std::lock_guard lock(mutex_);
     jobs_[id] = job;
     if (!key.empty()) idempotency_[key] = id;
   }
+  if (!enqueue_now) return job;
   if (executor_->submit(spec_for(*job), false) != SubmitResult::accepted) {
     std::lock_guard lock(mutex_);
     jobs_.erase(id);
@@ -273,6 +347,20 @@ std::shared_ptr<Job> JobManager::create(PreparedScene prepared,
   metrics_.count_submitted();
   DaemonLog::write(LogLevel::info, "job_submitted", {{"job", id}, {"sweep", sweep_id}});
   return job;
+}
+
+void JobManager::enqueue(const std::shared_ptr<Job>& job) {
+  executor_->submit(spec_for(*job), true);
+  metrics_.count_submitted();
+  DaemonLog::write(LogLevel::info, "job_submitted", {{"job", job->id}, {"sweep", job->sweep_id}});
+}
+
+void JobManager::discard(const std::string& id) {
+  {
+    std::lock_guard lock(mutex_);
+    jobs_.erase(id);
+  }
+  store_.remove(id);
 }
 
 std::shared_ptr<Job> JobManager::find(const std::string& id) const {
@@ -332,10 +420,16 @@ void JobManager::transition_locked(Job& job, JobState to, nlohmann::json extra) 
   nlohmann::json data = {{"state", to_string(to)}};
   if (extra.is_object())
     for (auto& [k, v] : extra.items()) data[k] = v;
-  append_event(job, "state", std::move(data), true);
+  try {
+    append_event(job, "state", std::move(data), true);
+    if (is_terminal(to)) append_event(job, "end", {{"state", to_string(to)}}, true);
+  } catch (const StoreError& e) {
+    // status.json holds the state; recover() adds a missing end event.
+    DaemonLog::write(LogLevel::warn, "event_write_failed", {{"job", job.id}, {"what", e.what()}});
+  }
   if (is_terminal(to)) {
-    append_event(job, "end", {{"state", to_string(to)}}, true);
     metrics_.count_finished(to_string(to));
+    job.release_finished_locked();
   }
   append_log(job, std::string("state ") + to_string(to));
   DaemonLog::write(LogLevel::info, "job_state", {{"job", job.id}, {"state", to_string(to)}});
@@ -353,6 +447,7 @@ void JobManager::append_log(Job& job, const std::string& line) {
 ApiResult JobManager::cancel(const std::string& id) {
   auto job = find(id);
   if (!job) return ApiResult::fail(not_found(id));
+  if (read_only()) return ApiResult::fail(*storage_problem_now());
   int status = 202;
   {
     std::lock_guard lock(job->mutex);
@@ -382,6 +477,7 @@ ApiResult JobManager::cancel(const std::string& id) {
 ApiResult JobManager::remove(const std::string& id) {
   auto job = find(id);
   if (!job) return ApiResult::fail(not_found(id));
+  if (read_only()) return ApiResult::fail(*storage_problem_now());
   {
     std::lock_guard lock(job->mutex);
     if (!is_terminal(job->state))
@@ -433,19 +529,45 @@ void JobManager::expire_old_jobs() {
   for (const auto& id : old) remove(id);
 }
 
-void JobManager::recover() {
-  auto loaded = store_.load_all();
+void JobManager::recover(const std::set<std::string>& stored_sweeps) {
+  auto loaded = store_.load_all(!read_only());
+  if (read_only()) {
+    // Serve what is there, exactly as it is on disk: no repair, no resume, no requeue.
+    std::lock_guard reg(mutex_);
+    for (auto& job : loaded) jobs_[job->id] = job;
+    DaemonLog::write(LogLevel::warn, "store_loaded_read_only",
+                     {{"jobs", loaded.size()}, {"reason", read_only_reason_}});
+    return;
+  }
   std::vector<std::shared_ptr<Job>> resume, requeue;
+  std::size_t dropped = 0;
   for (auto& job : loaded) {
-    json::ParsedScene parsed = json::parse_scene(job->scene_doc);
+    // Creations a crash interrupted before anyone was answered: a queued job without its
+    // first event, or a job of a sweep whose document was never written (it is written
+    // once, after all its jobs). They never run.
+    const bool half_created = job->state == JobState::queued && job->events.last_seq() == 0;
+    const bool orphan = !job->sweep_id.empty() && !stored_sweeps.count(job->sweep_id);
+    if (half_created || orphan) {
+      DaemonLog::write(LogLevel::warn, "store_drop_unacknowledged",
+                       {{"job", job->id},
+                        {"sweep", job->sweep_id},
+                        {"reason", orphan ? "its sweep's creation was interrupted"
+                                          : "its creation was interrupted"}});
+      store_.remove(job->id);
+      ++dropped;
+      continue;
+    }
     std::lock_guard lock(job->mutex);
-    if (parsed.scene) {
-      job->scene = std::move(*parsed.scene);
-      if (!job->packing_path.empty()) job->scene.particles.from_file = job->packing_path;
-    } else if (!is_terminal(job->state)) {
-      job->error = {{"kind", "interrupted"},
-                    {"message", "the stored scene no longer parses after the restart"}};
-      transition_locked(*job, JobState::failed, {{"error", job->error}});
+    if (!is_terminal(job->state)) {
+      json::ParsedScene parsed = json::parse_scene(job->scene_doc);
+      if (parsed.scene) {
+        job->scene = std::move(*parsed.scene);
+        if (!job->packing_path.empty()) job->scene.particles.from_file = job->packing_path;
+      } else {
+        job->error = {{"kind", "interrupted"},
+                      {"message", "the stored scene no longer parses after the restart"}};
+        transition_locked(*job, JobState::failed, {{"error", job->error}});
+      }
     }
     {
       std::lock_guard reg(mutex_);
@@ -469,7 +591,8 @@ void JobManager::recover() {
         break;
     }
   }
-  for (auto& job : resume) {
+  for (auto& resumed : resume) {
+    Job* job = resumed.get();
     JobSpec spec = spec_for(*job);
     spec.resume = true;
     spec.logged_observables = job->events.count("observables");
@@ -489,13 +612,16 @@ void JobManager::recover() {
     executor_->submit(std::move(spec), true);
     DaemonLog::write(LogLevel::info, "job_resumed", {{"job", job->id}});
   }
-  for (auto& job : requeue) {
+  for (auto& queued : requeue) {
+    const Job* job = queued.get();
     executor_->submit(spec_for(*job), true);
     DaemonLog::write(LogLevel::info, "job_requeued", {{"job", job->id}});
   }
-  DaemonLog::write(
-      LogLevel::info, "store_loaded",
-      {{"jobs", loaded.size()}, {"resumed", resume.size()}, {"requeued", requeue.size()}});
+  DaemonLog::write(LogLevel::info, "store_loaded",
+                   {{"jobs", loaded.size() - dropped},
+                    {"resumed", resume.size()},
+                    {"requeued", requeue.size()},
+                    {"dropped_unacknowledged", dropped}});
 }
 
 // ---- JobListener -------------------------------------------------------------------------

@@ -1,5 +1,9 @@
 #include "shearcell/server/job_runner.h"
 
+#include <sys/statvfs.h>
+
+#include <cerrno>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -9,17 +13,31 @@
 #include "shearcell/io/run_recorder.h"
 #include "shearcell/io/trajectory_writer.h"
 #include "shearcell/json/scene_codec.h"
+#include "shearcell/server/durable_file.h"
 
 namespace shearcell::server {
 namespace {
+
+Failure make_failure(std::string kind, std::string message, std::string hint = {}) {
+  Failure f;
+  f.kind = std::move(kind);
+  f.message = std::move(message);
+  f.hint = std::move(hint);
+  return f;
+}
 
 // The engine reports to this observer; it records first (files and the analysis, both
 // through the recorder), then tells the service.
 class ForwardingObserver : public RunObserver {
  public:
-  ForwardingObserver(const std::string& id, io::RunRecorder& recorder, JobListener& listener,
+  ForwardingObserver(const JobSpec& spec, io::RunRecorder& recorder, JobListener& listener,
                      CancelToken& cancel, std::int64_t skip)
-      : id_(id), recorder_(recorder), listener_(listener), cancel_(cancel), skip_(skip) {}
+      : id_(spec.id),
+        spec_(spec),
+        recorder_(recorder),
+        listener_(listener),
+        cancel_(cancel),
+        skip_(skip) {}
 
   void on_start(const RunInfo& info) override {
     recorder_.on_start(info);
@@ -33,6 +51,7 @@ class ForwardingObserver : public RunObserver {
   void on_progress(const Progress& p) override {
     recorder_.on_progress(p);
     listener_.on_progress(id_, json::to_json(p));
+    check_limits(p.step);
   }
   void on_observables(const ObservableRecord& r) override {
     recorder_.on_observables(r);
@@ -56,9 +75,46 @@ class ForwardingObserver : public RunObserver {
   }
 
   std::optional<std::int64_t> nonfinite_step() const { return nonfinite_step_; }
+  const std::optional<Failure>& limit_failure() const { return limit_failure_; }
 
  private:
+  // Progress comes about twice a second: the wall clock is checked each time, the store's
+  // size (a directory walk) at most every two seconds.
+  void check_limits(std::int64_t step) {
+    if (limit_failure_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - started_).count();
+    if (spec_.max_seconds > 0 && elapsed > spec_.max_seconds) {
+      limit_failure_ = make_failure(
+          "resource_limit",
+          "the job ran for " + std::to_string(static_cast<long long>(elapsed)) +
+              " s, beyond the service's wall-clock limit of " +
+              std::to_string(static_cast<long long>(spec_.max_seconds)) + " s (--max-job-seconds)",
+          "shorten the protocol, or resubmit from this job's packing (particles.from_job)");
+    } else if (spec_.max_disk > 0 && now - last_disk_check_ >= std::chrono::seconds(2)) {
+      last_disk_check_ = now;
+      const std::uint64_t used = DurableFile::tree_size(spec_.store_dir);
+      if (used > spec_.max_disk)
+        limit_failure_ = make_failure(
+            "resource_limit",
+            "the job store reached " + std::to_string(used) +
+                " bytes while this job wrote, beyond "
+                "--max-disk " +
+                std::to_string(spec_.max_disk),
+            "delete finished jobs (DELETE /v1/jobs/{id}), write frames less often, or raise "
+            "--max-disk");
+    }
+    if (limit_failure_) {
+      limit_failure_->step = step;
+      cancel_.request();
+    }
+  }
+
   const std::string& id_;
+  const JobSpec& spec_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_disk_check_ = started_;
+  std::optional<Failure> limit_failure_;
   io::RunRecorder& recorder_;
   JobListener& listener_;
   CancelToken& cancel_;
@@ -66,12 +122,14 @@ class ForwardingObserver : public RunObserver {
   std::optional<std::int64_t> nonfinite_step_;
 };
 
-Failure make_failure(std::string kind, std::string message, std::string hint = {}) {
-  Failure f;
-  f.kind = std::move(kind);
-  f.message = std::move(message);
-  f.hint = std::move(hint);
-  return f;
+// A write failed because the disk is full (the store says so, or HDF5 failed on a disk
+// with less than a megabyte left): a resource limit, not an internal error.
+bool disk_full(const std::string& dir, const std::exception& e) {
+  if (const auto* store = dynamic_cast<const StoreError*>(&e))
+    return store->os_error() == ENOSPC || store->os_error() == EDQUOT;
+  struct statvfs fs {};
+  if (::statvfs(dir.c_str(), &fs) != 0) return false;
+  return static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize) < 1048576.0;
 }
 
 }  // namespace
@@ -142,10 +200,15 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
     }
     listener.on_started(spec.id, live);
     io::RunRecorder recorder(spec.scene, rec, nullptr, live.get());
-    ForwardingObserver observer(spec.id, recorder, listener, cancel, skip);
+    ForwardingObserver observer(spec, recorder, listener, cancel, skip);
     RunResult result = sim->run(observer, cancel);
     recorder.finish();
     out.cursor = result.cursor;
+    if (observer.limit_failure()) {
+      out.kind = RunOutcome::Kind::failed;
+      out.failure = observer.limit_failure();
+      return out;
+    }
     if (observer.nonfinite_step()) {
       out.kind = RunOutcome::Kind::failed;
       Failure f =
@@ -175,7 +238,11 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
     }
   } catch (const std::exception& e) {
     out.kind = RunOutcome::Kind::failed;
-    out.failure = make_failure("internal", e.what());
+    out.failure = disk_full(spec.job_dir, e)
+                      ? make_failure("resource_limit",
+                                     std::string("the data directory's disk is full: ") + e.what(),
+                                     "free space or delete finished jobs, then resubmit")
+                      : make_failure("internal", e.what());
     return out;
   }
   if (out.kind == RunOutcome::Kind::succeeded || out.kind == RunOutcome::Kind::cancelled ||

@@ -2,6 +2,8 @@
 
 #include <httplib.h>
 
+#include <cerrno>
+#include <cstring>
 #include <map>
 
 namespace shearcell::server {
@@ -29,6 +31,10 @@ std::string problem_title(const std::string& slug) {
       {"idempotency-key-reused", "The Idempotency-Key was used with another body"},
       {"unauthorized", "Missing or wrong bearer token"},
       {"shutting-down", "The service is shutting down"},
+      {"insufficient-storage", "The data directory's disk is full"},
+      {"storage-unavailable", "The job store cannot be written"},
+      {"read-only", "The service is in read-only degraded mode"},
+      {"too-many-connections", "Too many connections from one address"},
       {"internal", "Internal error"},
       {"bad-request", "Bad request"},
   };
@@ -85,6 +91,26 @@ Problem Problem::for_status(int status) {
   }
   if (status >= 500) return make(status, "internal", "the service failed to answer");
   return make(status, "bad-request", "the request was not accepted");
+}
+
+Problem storage_problem(int os_error, const std::string& what) {
+  if (os_error == ENOSPC || os_error == EDQUOT) {
+    Problem p =
+        Problem::make(507, "insufficient-storage",
+                      what + ": the data directory's disk is full (" + std::strerror(os_error) +
+                          "); nothing was stored. Delete finished jobs "
+                          "(DELETE /v1/jobs/{id}) or free space, then retry");
+    p.retry_after_s = 60;
+    return p;
+  }
+  const bool transient = os_error == EMFILE || os_error == ENFILE || os_error == ENOMEM;
+  Problem p = Problem::make(
+      503, "storage-unavailable",
+      what + ": " + std::strerror(os_error) + "; nothing was stored. " +
+          (transient ? "The service is short of file descriptors or memory; retry shortly"
+                     : "The data directory cannot be written; the operator must fix it"));
+  p.retry_after_s = transient ? 5 : 60;
+  return p;
 }
 
 }  // namespace shearcell::server

@@ -43,6 +43,9 @@ std::string usage_text() {
          "                  [--max-queue N] [--max-particles N] [--max-steps N]\n"
          "                  [--max-body-bytes N] [--max-streams N] [--http-threads N]\n"
          "                  [--retain-days D] [--max-disk BYTES] [--heartbeat-s S]\n"
+         "                  [--max-scene-steps N (1e9)] [--max-output-bytes B (1e10)]\n"
+         "                  [--max-job-seconds S (604800; 0 = none)]\n"
+         "                  [--header-timeout-s S (5)] [--max-connections-per-client N (8)]\n"
          "                  [--log-level debug|info|warn|error]\n"
          "defaults: 127.0.0.1:8080, ./data, 1 worker x 1 thread at nice +10; port 0 = ephemeral\n";
 }
@@ -112,6 +115,20 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
       {"--max-particles", positive_i64(c.max_particles)},
       {"--max-steps", positive_i64(c.max_steps)},
       {"--max-body-bytes", positive_size(c.max_body_bytes)},
+      {"--max-scene-steps", Setter([&](const std::string& v) {
+         return parse_double(v, c.max_scene_steps) && c.max_scene_steps >= 1;
+       })},
+      {"--max-output-bytes", Setter([&](const std::string& v) {
+         return parse_double(v, c.max_output_bytes) && c.max_output_bytes >= 1;
+       })},
+      {"--header-timeout-s", Setter([&](const std::string& v) {
+         return parse_double(v, c.header_timeout_s) && c.header_timeout_s >= 0.1 &&
+                c.header_timeout_s <= 300;
+       })},
+      {"--max-connections-per-client", positive_int(c.max_connections_per_client, 1)},
+      {"--max-job-seconds", Setter([&](const std::string& v) {
+         return parse_double(v, c.max_job_seconds) && c.max_job_seconds >= 0;
+       })},
       {"--max-streams", positive_int(c.max_streams, 1)},
       {"--http-threads", positive_int(c.http_threads, 2)},
       {"--retain-days", Setter([&](const std::string& v) {

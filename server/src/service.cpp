@@ -12,7 +12,9 @@
 #include <cstring>
 #include <filesystem>
 
+#include "shearcell/io/library_shutdown.h"
 #include "shearcell/server/daemon_log.h"
+#include "shearcell/server/guarded_server.h"
 #include "shearcell/server/http_api.h"
 #include "shearcell/server/job_manager.h"
 #include "shearcell/server/job_store.h"
@@ -61,6 +63,7 @@ Service::~Service() {
 
 bool Service::start(std::string& error) {
   DaemonLog::set_level(config_.log_level);
+  io::skip_library_shutdown_at_exit();
   metrics_ = std::make_unique<Metrics>();
   gate_ = std::make_unique<StreamGate>(config_.max_streams);
   store_ = std::make_unique<JobStore>(config_.data_dir);
@@ -82,17 +85,22 @@ bool Service::start(std::string& error) {
     g.uptime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return g;
   });
-  http_ = std::make_unique<httplib::Server>();
+  ConnectionLimits limits;
+  limits.header_timeout_s = config_.header_timeout_s;
+  limits.max_connections_per_client = config_.max_connections_per_client;
+  auto guarded = std::make_unique<GuardedServer>(limits);
+  GuardedServer& server = *guarded;
+  http_ = std::move(guarded);
   api_->install(*http_);
 
   if (config_.port == 0) {
-    port_ = http_->bind_to_any_port(config_.bind);
+    port_ = server.bind_any_port(config_.bind);
     if (port_ <= 0) {
       error = bind_error(config_.bind, 0);
       return false;
     }
   } else {
-    if (!http_->bind_to_port(config_.bind, config_.port)) {
+    if (!server.bind_port(config_.bind, config_.port)) {
       error = bind_error(config_.bind, config_.port);
       return false;
     }
@@ -104,18 +112,28 @@ bool Service::start(std::string& error) {
     // One daemon per data directory: a second one would corrupt the first one's jobs.
     const std::string lock_path = (std::filesystem::path(config_.data_dir) / ".lock").string();
     lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    // A read-only or full file system still lets the existing lock file be locked.
+    if (lock_fd_ < 0) lock_fd_ = ::open(lock_path.c_str(), O_RDONLY | O_CLOEXEC);
     if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
       error = "data directory " + config_.data_dir + " is in use by another shearcelld";
       return false;
     }
-    store_->init();
-    jobs_->recover();
-    sweeps_->recover();
+    // A store that cannot be written (full disk, read-only mount) is served read-only:
+    // the jobs stay listed and downloadable, and nothing on disk is touched.
+    if (const std::string why = store_->write_probe(); !why.empty()) {
+      jobs_->set_read_only(why);
+      DaemonLog::write(LogLevel::error, "read_only_mode", {{"reason", why}});
+    } else {
+      store_->init();
+    }
+    // Sweeps first: jobs of a sweep that was never stored were never acknowledged.
+    jobs_->recover(sweeps_->recover());
   } catch (const std::exception& e) {
     error = std::string("cannot use the data directory: ") + e.what();
     return false;
   }
-  executor_->start();
+  if (!jobs_->read_only()) executor_->start();
+  warn_if_open_without_token();
   http_thread_ = std::thread([this] { http_->listen_after_bind(); });
   // Server::stop() is a no-op until the accept loop runs: wait for it, so that an early
   // stop() cannot leave the loop running and its join hanging.
@@ -135,6 +153,18 @@ bool Service::start(std::string& error) {
     }
   });
   return true;
+}
+
+void Service::warn_if_open_without_token() const {
+  if (!config_.token.empty()) return;
+  const std::string& b = config_.bind;
+  const bool loopback = b == "localhost" || b == "::1" || b.rfind("127.", 0) == 0;
+  if (loopback) return;
+  DaemonLog::write(LogLevel::warn, "open_without_token",
+                   {{"bind", b},
+                    {"message", "listening on " + b +
+                                    " without --token-file: anyone who can reach this port "
+                                    "can submit, cancel and delete jobs"}});
 }
 
 void Service::stop() {

@@ -43,12 +43,14 @@ Problem SweepManager::not_found(const std::string& id) {
   return Problem::make(404, "sweep-not-found", "no sweep " + id);
 }
 
-void SweepManager::recover() {
+std::set<std::string> SweepManager::recover() {
   std::lock_guard lock(mutex_);
-  for (auto& doc : store_.load_sweeps()) {
+  std::set<std::string> on_disk;
+  for (auto& doc : store_.load_sweeps(&on_disk)) {
     const std::string id = doc.value("id", "");
     if (IdGenerator::valid(id, 's')) sweeps_[id] = std::move(doc);
   }
+  return on_disk;
 }
 
 std::size_t SweepManager::count() const {
@@ -126,6 +128,7 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
     p.retry_after_s = 5;
     return ApiResult::fail(p);
   }
+  if (auto problem = jobs_.storage_problem_now()) return ApiResult::fail(*problem);
 
   // Every job's scene is built and validated before any job exists: all or nothing.
   const auto& values = body["values"];
@@ -168,17 +171,26 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
                           {"tags", base_tags},
                           {"cancel_requested", false},
                           {"jobs", nlohmann::json::array()}};
-  for (auto& [value, seed, prepared] : planned) {
-    std::map<std::string, std::string> tags = base_tags;
-    tags["sweep"] = id;
-    tags["sweep_value"] = value.dump();
-    if (seed) tags["sweep_seed"] = std::to_string(*seed);
-    const std::uint64_t used_seed = prepared.scene.seed;
-    auto job = jobs_.create(std::move(prepared), tags, id, "", "");
-    if (!job) break;  // the queue filled meanwhile: the sweep keeps the jobs it got
-    sweep["jobs"].push_back({{"value", value}, {"seed", used_seed}, {"job_id", job->id}});
+  // The sweep document is the commit: its jobs are queued only once it is stored, and a
+  // restart drops sweep jobs that no stored sweep lists (JobManager::recover).
+  std::vector<std::shared_ptr<Job>> created;
+  try {
+    for (auto& [value, seed, prepared] : planned) {
+      std::map<std::string, std::string> tags = base_tags;
+      tags["sweep"] = id;
+      tags["sweep_value"] = value.dump();
+      if (seed) tags["sweep_seed"] = std::to_string(*seed);
+      const std::uint64_t used_seed = prepared.scene.seed;
+      auto job = jobs_.create(std::move(prepared), tags, id, "", "", false);
+      created.push_back(job);
+      sweep["jobs"].push_back({{"value", value}, {"seed", used_seed}, {"job_id", job->id}});
+    }
+    store_.save_sweep(id, sweep);
+  } catch (const StoreError& e) {
+    for (const auto& job : created) jobs_.discard(job->id);
+    return ApiResult::fail(storage_problem(e.os_error(), e.what()));
   }
-  store_.save_sweep(id, sweep);
+  for (const auto& job : created) jobs_.enqueue(job);
   {
     std::lock_guard lock(mutex_);
     sweeps_[id] = sweep;
@@ -214,7 +226,7 @@ nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
     nlohmann::json summary;
     {
       std::lock_guard lock(job->mutex);
-      summary = job->summary;
+      summary = job->summary_locked();
     }
     ++done_of[key];
     if (!summary.is_object()) continue;

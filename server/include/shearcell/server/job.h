@@ -27,7 +27,8 @@ class Job {
   const std::string id;
   const std::string dir;
 
-  // Fixed at creation.
+  // Fixed at creation; scene_doc and scene are dropped once the job has finished
+  // (release_finished_locked, under mutex) and scene.json is read again when needed.
   nlohmann::json scene_doc;  ///< the scene as submitted
   Scene scene;
   std::map<std::string, std::string> tags;
@@ -48,13 +49,21 @@ class Job {
   double started_unix = 0, finished_unix = 0;
   nlohmann::json progress;  ///< service.md progress object (null before the start)
   nlohmann::json error;     ///< {kind, message, step?, hint?} or null
-  nlohmann::json summary;   ///< the analysis once finished, or null
+  nlohmann::json summary;   ///< the analysis once finished, or null; read it via summary_locked()
+  bool summary_on_disk = false;  ///< summary was dropped from memory: status.json has it
   int resumes = 0;
   bool interrupted = false;  ///< stopped by a shutdown; resumes on the next start
   /// The running job's analysis (RunAnalysis locks itself); null when not running.
   std::shared_ptr<analysis::RunAnalysis> analysis;
   std::chrono::steady_clock::time_point last_progress_event{};
 
+  /// A finished job keeps its status only: the event cache and the scene (the memory of a
+  /// job) go, so thousands of stored jobs cost kilobytes each (caller holds mutex).
+  void release_finished_locked();
+  /// The analysis summary: the copy in memory, or status.json's (caller holds mutex).
+  nlohmann::json summary_locked() const;
+  /// The scene as submitted: the copy in memory, or scene.json (null if unreadable).
+  nlohmann::json scene_document_locked() const;
   /// What status.json holds (caller holds mutex).
   nlohmann::json status_locked() const;
   /// The API view; full adds the scene and the summary (caller must not hold mutex).

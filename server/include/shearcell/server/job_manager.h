@@ -9,6 +9,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -44,8 +45,17 @@ class JobManager : public JobListener {
   /// The executor is created by the manager's owner and must outlive the manager's use.
   void set_executor(Executor* executor) { executor_ = executor; }
   /// Loads the store and queues/resumes what was unfinished (service.md "Durability").
-  void recover();
+  /// stored_sweeps: the sweeps on disk; a job of any other sweep belongs to a sweep whose
+  /// creation was interrupted (never acknowledged) and is dropped.
+  void recover(const std::set<std::string>& stored_sweeps);
   void set_draining() { draining_.store(true); }
+  /// Read-only degraded mode (the store could not be written at start): jobs are listed
+  /// and served, nothing is created, changed or run. recover() then writes nothing.
+  void set_read_only(const std::string& reason);
+  bool read_only() const;
+  /// Why the store cannot take new work now (read-only mode, or a disk with less than a
+  /// mebibyte free), or nothing.
+  std::optional<Problem> storage_problem_now() const;
   bool draining() const { return draining_.load(); }
 
   /// POST /v1/jobs with the parsed body.
@@ -53,10 +63,15 @@ class JobManager : public JobListener {
   /// Checks a scene document; errors carry pointers prefixed with `pointer_prefix`.
   std::optional<Problem> prepare(const nlohmann::json& scene_doc, const std::string& pointer_prefix,
                                  PreparedScene& out) const;
-  /// Creates a job from a prepared scene (sweeps call this); throws on store failure.
+  /// Creates a job from a prepared scene (sweeps call this); throws StoreError on store
+  /// failure, leaving nothing behind. enqueue_now = false: stored and listed but not
+  /// queued until enqueue() (a sweep queues its jobs once its document is stored).
   std::shared_ptr<Job> create(PreparedScene prepared, std::map<std::string, std::string> tags,
                               const std::string& sweep_id, const std::string& idempotency_key,
-                              const std::string& body_hash);
+                              const std::string& body_hash, bool enqueue_now = true);
+  void enqueue(const std::shared_ptr<Job>& job);
+  /// Forgets and deletes a job that was created but never queued.
+  void discard(const std::string& id);
   /// Queue slots left (submissions beyond them get 503).
   std::size_t free_slots() const;
   Problem queue_full_problem() const;
@@ -86,6 +101,9 @@ class JobManager : public JobListener {
                          std::vector<ProblemFieldError>& errors);
 
  private:
+  /// The estimated work of a validated scene against --max-scene-steps and
+  /// --max-output-bytes (422 limit-exceeded naming the limit and the stage).
+  std::optional<Problem> work_limit_problem(const Scene& scene, const std::string& prefix) const;
   JobSpec spec_for(const Job& job) const;
   void transition_locked(Job& job, JobState to, nlohmann::json extra = {});
   /// Every event goes through here, so shearcell_events_total counts them all.
@@ -97,7 +115,8 @@ class JobManager : public JobListener {
   Metrics& metrics_;
   Executor* executor_ = nullptr;
   std::atomic<bool> draining_{false};
-  mutable std::mutex mutex_;  ///< guards jobs_ and idempotency_
+  std::string read_only_reason_;  ///< set once, before the HTTP server starts
+  mutable std::mutex mutex_;      ///< guards jobs_ and idempotency_
   std::map<std::string, std::shared_ptr<Job>> jobs_;
   std::map<std::string, std::string> idempotency_;  ///< key -> job id
   std::mutex submit_mutex_;  ///< one submission at a time: capacity and keys stay exact

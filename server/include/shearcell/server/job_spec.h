@@ -30,6 +30,11 @@ struct JobSpec {
   /// recomputes some of them, and those are not logged twice. (The analysis of a resumed
   /// job is rebuilt from the trajectory and the checkpoint, as the CLI's: io::RunRecorder.)
   std::int64_t logged_observables = 0;
+  /// Limits enforced while the job runs (0 = none): its wall clock, and the job store's
+  /// size (store_dir, --max-disk): crossing one fails this job with resource_limit.
+  double max_seconds = 0;
+  std::uint64_t max_disk = 0;
+  std::string store_dir;
 };
 
 struct RunOutcome {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -22,19 +23,29 @@ class JobStore {
   std::string job_file(const std::string& id, const char* name) const;
 
   /// Creates the job's folder and files and makes them durable (fsync of the files, the
-  /// folder and jobs/) so that a 201 answered afterwards survives a crash.
+  /// folder and jobs/) so that a 201 answered afterwards survives a crash. All or nothing:
+  /// on failure (StoreError) no folder is left.
   void create(Job& job);
   void save_status(const Job& job);  ///< caller holds job.mutex
   /// Every job found on disk, status and events loaded, oldest first. Scenes are
-  /// re-parsed by the caller. Folders that are not jobs are skipped and reported.
-  std::vector<std::shared_ptr<Job>> load_all();
+  /// re-parsed by the caller. Folders that are not jobs are skipped and reported; a job
+  /// whose files exist but cannot be read throws StoreError (never silently skipped).
+  /// repair = false (read-only mode): a torn event log is read, not rewritten.
+  std::vector<std::shared_ptr<Job>> load_all(bool repair = true);
   void remove(const std::string& id);
   std::uint64_t disk_usage() const;
+  /// Bytes an unprivileged writer can still use on the data directory's file system.
+  std::uint64_t free_bytes() const;
+  /// Writes and removes a small file: empty when the store is writable, else why not.
+  std::string write_probe() const;
 
   void save_sweep(const std::string& id, const nlohmann::json& doc);
-  std::vector<nlohmann::json> load_sweeps();
+  /// The readable sweep documents; ids_on_disk gets the id of every sweep file, readable
+  /// or not.
+  std::vector<nlohmann::json> load_sweeps(std::set<std::string>* ids_on_disk = nullptr);
 
  private:
+  static std::string status_text(const Job& job);  ///< caller holds job.mutex
   std::string data_dir_;
 };
 

@@ -36,6 +36,11 @@ struct Problem {
   static Problem for_status(int status);
 };
 
+/// The answer to a store write that failed with the OS error `os_error`: 507
+/// insufficient-storage for a full disk, 503 storage-unavailable (with Retry-After) for
+/// exhausted descriptors or an unwritable directory. `what` says what failed.
+Problem storage_problem(int os_error, const std::string& what);
+
 /// The title every slug carries (the same table documents the OpenAPI problem types).
 std::string problem_title(const std::string& slug);
 

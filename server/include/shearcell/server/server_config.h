@@ -21,10 +21,20 @@ struct ServerConfig {
   std::string token;           ///< read from token_file at start
   std::size_t max_queue = 64;  ///< queued (not yet running) jobs before 503
   std::int64_t max_particles = 200'000;
-  std::int64_t max_steps = 100'000'000;
+  std::int64_t max_steps = 100'000'000;  ///< per stage, as written in the scene
+  /// The scene's estimated steps over all stages and its estimated output (trajectory,
+  /// observables, checkpoint), from its stages, intervals and the time step
+  /// (shearcell::estimate_work); beyond either the submission is refused with 422.
+  double max_scene_steps = 1e9;
+  double max_output_bytes = 1e10;
+  double max_job_seconds = 7 * 86400.0;  ///< wall clock of one run; 0 = unbounded
   std::size_t max_body_bytes = 16u << 20;
-  int max_streams = 12;        ///< concurrent event streams and long-polls; < http_threads
-  int http_threads = 16;       ///< cpp-httplib pool size (one thread per connection)
+  int max_streams = 12;   ///< concurrent event streams and long-polls; < http_threads
+  int http_threads = 16;  ///< cpp-httplib pool size (one thread per connection)
+  /// A request's headers must arrive within this (slow clients lose their thread), and
+  /// one client address holds at most this many connections (GuardedServer).
+  double header_timeout_s = 5;
+  int max_connections_per_client = 8;
   double retain_days = 0;      ///< 0 = keep finished jobs until deleted
   std::uint64_t max_disk = 0;  ///< bytes; 0 = unbounded
   std::string log_level = "info";

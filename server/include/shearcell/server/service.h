@@ -41,6 +41,7 @@ class Service {
   void stop();
 
  private:
+  void warn_if_open_without_token() const;
   ServerConfig config_;
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<Metrics> metrics_;

@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "shearcell/server/api_result.h"
@@ -17,7 +18,8 @@ namespace shearcell::server {
 class SweepManager {
  public:
   SweepManager(JobManager& jobs, JobStore& store) : jobs_(jobs), store_(store) {}
-  void recover();
+  /// Loads the stored sweeps; returns the id of every sweep file (readable or not).
+  std::set<std::string> recover();
   ApiResult create(const nlohmann::json& body);
   ApiResult get(const std::string& id) const;
   ApiResult cancel(const std::string& id);
