@@ -3,9 +3,13 @@
 // limits enforced while a job runs, a full disk (a tmpfs mounted by the test), and the
 // small hostile inputs (1e400, a stream cursor past the end, lower-case bearer, an open
 // bind without a token, a sweep whose creation was cut short).
+#include <arpa/inet.h>
 #include <malloc.h>
+#include <netinet/in.h>
+#include <poll.h>
 #include <sys/mount.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -401,6 +405,74 @@ TEST_F(Reliability, SweepWhoseCreationWasCutShortLeavesNoJobs) {
   }
   EXPECT_EQ(get_json("/v1/jobs/" + plain)["state"], "succeeded");
   EXPECT_EQ(get_json("/v1/service-info")["queue"]["length"], 0);
+}
+
+}  // namespace
+}  // namespace shearcell::server::test
+
+namespace shearcell::server::test {
+namespace {
+
+/// A connection from `source` (a loopback address) that sends a request line's first
+/// byte and then nothing: a slow client.
+int slow_connection(const std::string& source, int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in local{};
+  local.sin_family = AF_INET;
+  ::inet_pton(AF_INET, source.c_str(), &local.sin_addr);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&local), sizeof local);
+  sockaddr_in server{};
+  server.sin_family = AF_INET;
+  server.sin_port = htons(static_cast<std::uint16_t>(port));
+  ::inet_pton(AF_INET, "127.0.0.1", &server.sin_addr);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&server), sizeof server) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  ::send(fd, "G", 1, MSG_NOSIGNAL);
+  return fd;
+}
+
+TEST_F(Reliability, SlowClientsLoseTheirThreadsAndCannotStarveOthers) {
+  config.http_threads = 8;
+  config.max_streams = 2;
+  config.header_timeout_s = 1;
+  config.max_connections_per_client = 4;
+  start();
+  // 16 slow connections from four other addresses: each address keeps 4, the pool of 8
+  // threads is theirs for at most the header deadline.
+  std::vector<int> slow;
+  for (int i = 0; i < 16; ++i)
+    slow.push_back(slow_connection("127.0.0." + std::to_string(2 + i / 4), service->port()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = client()->Get("/v1/jobs");
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_LT(waited, 3.0) << "a request waited behind slow clients";
+  // Past the deadline the slow connections are closed by the server.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  int closed = 0;
+  for (int fd : slow) {
+    char c;
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 0) == 1 && ::recv(fd, &c, 1, MSG_DONTWAIT) <= 0) ++closed;
+    ::close(fd);
+  }
+  EXPECT_EQ(closed, 16);
+  // A fifth connection from one address is refused at once with a problem.
+  std::vector<int> held;
+  for (int i = 0; i < 4; ++i) held.push_back(slow_connection("127.0.0.9", service->port()));
+  const int extra = slow_connection("127.0.0.9", service->port());
+  pollfd p{extra, POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 2000), 1);
+  char buf[512] = {};
+  ::recv(extra, buf, sizeof buf - 1, 0);
+  EXPECT_NE(std::string(buf).find("too-many-connections"), std::string::npos) << buf;
+  ::close(extra);
+  for (int fd : held) ::close(fd);
 }
 
 }  // namespace
