@@ -52,6 +52,7 @@ set(SHEARCELL_VERSION_STRING "${PROJECT_VERSION}+${SHEARCELL_GIT}")
 add_subdirectory(core)
 if(SHEARCELL_WITH_SERVER)
   add_subdirectory(server)
+  add_subdirectory(web)
 endif()
 add_subdirectory(bench)
 

@@ -28,6 +28,7 @@ tags:
   - name: jobs
   - name: sweeps
   - name: service
+  - name: dashboard
 paths:
   /healthz:
     get:
@@ -37,10 +38,14 @@ paths:
       security: [{}]
       responses:
         "200":
-          description: The daemon is alive.
+          description: The daemon is alive; `auth` says whether the other routes need the bearer token.
           content:
             application/json:
-              schema: {type: object, properties: {status: {const: ok}}}
+              schema:
+                type: object
+                properties:
+                  status: {const: ok}
+                  auth: {type: string, enum: [none, bearer]}
   /readyz:
     get:
       tags: [service]
@@ -326,6 +331,71 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/Conflict"}
+  /v1/jobs/{id}/frames/{k}:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+      - name: k
+        in: path
+        required: true
+        description: Frame index from 0; negative counts from the end (-1 the latest, also while the job runs).
+        schema: {type: integer}
+    get:
+      tags: [jobs]
+      operationId: jobFrame
+      summary: One stored frame of the trajectory as JSON (what the dashboard draws).
+      description: |
+        Read from the job's HDF5 trajectory (the running job's too: only complete frames
+        count). 404 frame-not-found past the last frame, with the frame count in `detail`,
+        and for a job that has stored no frame yet.
+      responses:
+        "200":
+          description: The frame.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Frame"}
+        "400": {$ref: "#/components/responses/InvalidParameter"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /:
+    get:
+      tags: [dashboard]
+      operationId: dashboard
+      summary: The web dashboard (docs/dashboard.md).
+      description: |
+        The page and its assets (/ui/...) hold no data and load without the token; with
+        --token-file the page asks for the token and sends it as a bearer header on every
+        /v1 call. 404 dashboard-not-built when the build had no npm.
+      security: [{}]
+      responses:
+        "200":
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /ui/{asset}:
+    parameters:
+      - name: asset
+        in: path
+        required: true
+        description: A flat file name of the built dashboard (app.js, uPlot.iife.min.js, ...).
+        schema: {type: string, pattern: "^[A-Za-z0-9_-][A-Za-z0-9._-]*$"}
+    get:
+      tags: [dashboard]
+      operationId: dashboardAsset
+      summary: A script, style sheet or example scene of the dashboard.
+      security: [{}]
+      responses:
+        "200":
+          description: The file.
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+            application/json:
+              schema: {type: object}
+        "404": {$ref: "#/components/responses/NotFound"}
   /v1/sweeps:
     post:
       tags: [sweeps]
@@ -429,7 +499,7 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     NotFound:
-      description: Unknown or malformed id (job-not-found, sweep-not-found, no-trajectory) or route (not-found).
+      description: Unknown or malformed id (job-not-found, sweep-not-found, no-trajectory), a frame past the end (frame-not-found), a dashboard not built (dashboard-not-built) or route (not-found).
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -541,6 +611,7 @@ components:
         state: {$ref: "#/components/schemas/JobState"}
         created_at: {type: string, format: date-time}
         tags: {type: object, additionalProperties: {type: string}}
+        scene_name: {type: [string, "null"], description: "the scene's name, null when it has none"}
         sweep_id: {type: [string, "null"]}
         scene: {$ref: "#/components/schemas/Scene"}
         progress: {$ref: "#/components/schemas/Progress"}
@@ -560,6 +631,38 @@ components:
         resumes: {type: integer, description: times the job continued after a daemon restart}
         last_seq: {type: integer}
         links: {type: object, additionalProperties: {type: string}}
+    Frame:
+      type: object
+      required: [job_id, index, frame_count, step, time, strain, box, lees_edwards_offset, position, radius, kind, angular_velocity, blocked, contacts]
+      properties:
+        job_id: {type: string}
+        index: {type: integer, description: the frame's index from 0 (a negative k resolved)}
+        frame_count: {type: integer, description: complete frames stored when it was read}
+        step: {type: integer}
+        time: {type: number}
+        strain: {type: [number, "null"], description: strain of the last observable record at or before this step}
+        box:
+          type: object
+          required: [boundary, edges]
+          properties:
+            boundary: {type: string, enum: [periodic, lees_edwards, walls]}
+            edges: {type: array, items: {type: number}, minItems: 2, maxItems: 2, description: "[L_x, height]; walls: height = top_y - bottom_y"}
+            bottom_y: {type: number}
+            top_y: {type: number}
+        lees_edwards_offset: {type: [number, "null"], description: "wrapped into [0, L_x); null off Lees-Edwards"}
+        position: {type: array, items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}}
+        radius: {type: array, items: {type: number}}
+        kind: {type: array, items: {type: integer, enum: [0, 1, 2]}, description: 0 free disc, 1 bottom wall, 2 top wall}
+        angular_velocity: {type: array, items: {type: number}}
+        blocked: {type: [array, "null"], items: {type: integer, enum: [0, 1]}, description: "1 where mu_c blocked the disc; null when the trajectory stores no angular_velocity"}
+        contacts:
+          type: [object, "null"]
+          description: null unless the scene's output.fields lists contacts
+          properties:
+            pair: {type: array, items: {type: array, items: {type: integer}, minItems: 2, maxItems: 2}}
+            normal_force: {type: array, items: {type: number}}
+            tangential_force: {type: array, items: {type: number}}
+            sliding: {type: array, items: {type: integer, enum: [0, 1]}}
     Event:
       type: object
       required: [seq, type, time, data]
@@ -708,6 +811,8 @@ x-problem-types:
   job-running: {status: 409, title: The job is still running}
   job-not-finished: {status: 409, title: The job has not finished}
   analysis-unavailable: {status: 409, title: No sheared strain to analyse yet}
+  frame-not-found: {status: 404, title: No such stored frame}
+  dashboard-not-built: {status: 404, title: The dashboard was not built}
   body-too-large: {status: 413, title: The request body exceeds the size limit}
   unsupported-media-type: {status: 415, title: The request body is not JSON}
   invalid-scene: {status: 422, title: The scene is invalid}

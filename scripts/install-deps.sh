@@ -6,7 +6,10 @@ packages=(
   build-essential cmake pkg-config git curl
   libeigen3-dev libcpp-httplib-dev nlohmann-json3-dev libhdf5-dev hdf5-tools libgtest-dev
   python3-numpy python3-h5py python3-matplotlib python3-pytest python3-venv
+  chromium chromium-driver python3-selenium
 )
+# npm builds the dashboard (web/); a Node.js that already brings its own npm is kept.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 [ "${WITH_LAMMPS:-0}" = 1 ] && packages+=(lammps)
 missing=()
 for p in "${packages[@]}"; do

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include "dashboard_routes.h"
+#include "frame_routes.h"
 #include "shearcell/analysis/run_analysis.h"
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/id_generator.h"
@@ -230,7 +232,7 @@ void HttpApi::install(httplib::Server& server) {
 
   server.set_pre_routing_handler([this](const Request& req, Response& res) {
     t_request_start = Clock::now();
-    if (config_.token.empty() || req.path == "/healthz")
+    if (config_.token.empty() || req.path == "/healthz" || is_dashboard_asset_path(req.path))
       return httplib::Server::HandlerResponse::Unhandled;
     const std::string auth = req.get_header_value("Authorization");
     const std::string want = "Bearer " + config_.token;
@@ -287,6 +289,9 @@ void HttpApi::install(httplib::Server& server) {
       {R"(/v1/jobs/([^/]+))", "GET, DELETE"},
       {R"(/v1/jobs/([^/]+)/cancel)", "POST"},
       {R"(/v1/jobs/([^/]+)/(observables|events|log|trajectory|analysis))", "GET"},
+      {R"(/v1/jobs/([^/]+)/frames/([^/]+))", "GET"},
+      {"/", "GET"},
+      {R"(/ui/([^/]+))", "GET"},
       {"/v1/sweeps", "POST"},
       {R"(/v1/sweeps/([^/]+))", "GET"},
       {R"(/v1/sweeps/([^/]+)/cancel)", "POST"},
@@ -311,8 +316,9 @@ void HttpApi::install(httplib::Server& server) {
   }
 
   // ---- service ---------------------------------------------------------------------------
-  server.Get("/healthz", [](const Request&, Response& res) {
-    send_json(res, 200, {{"status", "ok"}});
+  // `auth` lets the dashboard ask for the token before its first call, not after a 401.
+  server.Get("/healthz", [this](const Request&, Response& res) {
+    send_json(res, 200, {{"status", "ok"}, {"auth", config_.token.empty() ? "none" : "bearer"}});
   });
   server.Get("/readyz", [this](const Request&, Response& res) {
     if (jobs_.draining()) {
@@ -578,6 +584,9 @@ void HttpApi::install(httplib::Server& server) {
     }
     send_json(res, 200, summary);
   });
+
+  install_frame_routes(server, jobs_);
+  install_dashboard_routes(server, config_.web_dir);
 
   // ---- sweeps ------------------------------------------------------------------------------
   server.Post("/v1/sweeps",

@@ -33,6 +33,12 @@ nlohmann::json Job::status_locked() const {
           {"interrupted", interrupted}};
 }
 
+nlohmann::json Job::scene_name() const {
+  if (!scene_doc.is_object()) return nullptr;
+  const auto it = scene_doc.find("name");
+  return it != scene_doc.end() && it->is_string() ? *it : nlohmann::json();
+}
+
 JobState Job::current_state() const {
   std::lock_guard lock(mutex);
   return state;
@@ -55,6 +61,7 @@ nlohmann::json Job::to_json(bool full) const {
                       {"state", to_string(state)},
                       {"created_at", created_at},
                       {"tags", tags},
+                      {"scene_name", scene_name()},
                       {"sweep_id", or_null(sweep_id)},
                       {"progress", progress},
                       {"timings", timings},

@@ -26,6 +26,8 @@ std::string problem_title(const std::string& slug) {
       {"job-running", "The job is still running"},
       {"no-trajectory", "The job has no trajectory"},
       {"analysis-unavailable", "No sheared strain to analyse yet"},
+      {"frame-not-found", "No such stored frame"},
+      {"dashboard-not-built", "The dashboard was not built"},
       {"idempotency-key-reused", "The Idempotency-Key was used with another body"},
       {"unauthorized", "Missing or wrong bearer token"},
       {"shutting-down", "The service is shutting down"},

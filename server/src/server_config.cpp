@@ -43,7 +43,7 @@ std::string usage_text() {
          "                  [--max-queue N] [--max-particles N] [--max-steps N]\n"
          "                  [--max-body-bytes N] [--max-streams N] [--http-threads N]\n"
          "                  [--retain-days D] [--max-disk BYTES] [--heartbeat-s S]\n"
-         "                  [--log-level debug|info|warn|error]\n"
+         "                  [--log-level debug|info|warn|error] [--web-dir DIR]\n"
          "defaults: 127.0.0.1:8080, ./data, 1 worker x 1 thread at nice +10; port 0 = ephemeral\n";
 }
 
@@ -120,6 +120,10 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
       {"--max-disk", Setter([&](const std::string& v) { return parse_number(v, c.max_disk); })},
       {"--heartbeat-s", Setter([&](const std::string& v) {
          return parse_double(v, c.heartbeat_s) && c.heartbeat_s >= 0.05 && c.heartbeat_s <= 300;
+       })},
+      {"--web-dir", Setter([&](const std::string& v) {
+         c.web_dir = v;
+         return !v.empty();
        })},
       {"--log-level", Setter([&](const std::string& v) {
          c.log_level = v;

@@ -4,6 +4,7 @@
 
 #include "io_fixtures.h"
 #include "shearcell/io/checkpoint_file.h"
+#include "shearcell/io/stored_frame.h"
 #include "shearcell/io/trajectory_writer.h"
 
 namespace shearcell::io {
@@ -66,7 +67,9 @@ TEST(TrajectoryWriter, EveryFrameFieldRoundTripsExactly) {
   const auto ang = read_dataset<double>(f, pd + "angle/value", H5T_NATIVE_DOUBLE);
   const auto om = read_dataset<double>(f, pd + "angular_velocity/value", H5T_NATIVE_DOUBLE);
   const auto tq = read_dataset<double>(f, pd + "torque/value", H5T_NATIVE_DOUBLE);
+  const auto blocked = read_dataset<std::uint8_t>(f, pd + "blocked/value", H5T_NATIVE_UINT8);
   ASSERT_EQ(pos.size(), 4 * n * 2);
+  ASSERT_EQ(blocked.size(), 4 * n);
   ASSERT_EQ(tq.size(), 4 * n);
   for (std::size_t t = 0; t < 4; ++t) {
     const DiscState& d = w.discs[t];
@@ -80,6 +83,7 @@ TEST(TrajectoryWriter, EveryFrameFieldRoundTripsExactly) {
       EXPECT_TRUE(same_bits(ang[t * n + i], d.angle[i]));
       EXPECT_TRUE(same_bits(om[t * n + i], d.omega[i]));
       EXPECT_TRUE(same_bits(tq[t * n + i], d.torque[i]));
+      EXPECT_EQ(blocked[t * n + i], d.blocked[i]);
     }
   }
   EXPECT_EQ(read_dataset<std::int64_t>(f, pd + "position/step", H5T_NATIVE_INT64),
@@ -196,11 +200,70 @@ TEST(TrajectoryWriter, OnlyAskedFieldsAreWritten) {
   ASSERT_GE(f, 0);
   for (const char* absent :
        {"/particles/discs/velocity", "/particles/discs/angle", "/particles/discs/force",
-        "/particles/discs/torque", "/contacts", "/particles/discs/box/offset"}) {
+        "/particles/discs/torque", "/particles/discs/blocked", "/contacts",
+        "/particles/discs/box/offset"}) {
     EXPECT_LE(H5Lexists(f, absent, H5P_DEFAULT), 0) << absent;
   }
   EXPECT_GT(H5Lexists(f, "/particles/discs/position", H5P_DEFAULT), 0);
   H5Fclose(f);
+}
+
+// What GET /v1/jobs/{id}/frames/{k} serves: one frame with its blocked flags, its own
+// contacts (the CSR rows of that frame only) and the strain of its observable record.
+TEST(StoredFrame, ReadsOneFrameWithItsContactsAndBlockedFlags) {
+  TempDir dir;
+  const std::string path = dir.file("s.h5");
+  const std::size_t n = 6;
+  const Written w = write_run(path, n, 4, 12);
+  for (const std::int64_t k : {std::int64_t{2}, std::int64_t{-1}}) {
+    const StoredFrame f = read_stored_frame(path, k);
+    const std::size_t t = k < 0 ? 3 : static_cast<std::size_t>(k);
+    EXPECT_EQ(f.index, static_cast<std::int64_t>(t));
+    EXPECT_EQ(f.frame_count, 4);
+    EXPECT_EQ(f.step, static_cast<std::int64_t>(10 * t));
+    EXPECT_TRUE(f.has_blocked);
+    EXPECT_EQ(f.snapshot.discs.blocked, w.discs[t].blocked);
+    EXPECT_TRUE(same_bits(f.snapshot.discs.x, w.discs[t].x));
+    EXPECT_TRUE(same_bits(f.snapshot.discs.omega, w.discs[t].omega));
+    EXPECT_TRUE(same_bits(f.snapshot.cell.le_offset, w.cells[t].le_offset));
+    ASSERT_TRUE(f.contacts.has_value());
+    const auto& want = w.contacts[t];
+    ASSERT_EQ(f.contacts->i.size(), want.size());
+    for (std::size_t c = 0; c < want.size(); ++c) {
+      EXPECT_EQ(f.contacts->i[c], want[c].i);
+      EXPECT_EQ(f.contacts->j[c], want[c].j);
+      EXPECT_TRUE(same_bits(f.contacts->normal_force[c], want[c].normal_force));
+      EXPECT_TRUE(same_bits(f.contacts->tangential_force[c], want[c].tangential_force));
+      EXPECT_EQ(f.contacts->sliding[c], want[c].sliding);
+    }
+    // Records are at steps 0, 100, ...: frames at steps 0-30 take the first one's strain.
+    ASSERT_TRUE(f.strain.has_value());
+    EXPECT_TRUE(same_bits(*f.strain, w.records[0].strain));
+    EXPECT_EQ(f.strain_step, 0);
+  }
+  for (const std::int64_t k : {std::int64_t{4}, std::int64_t{-5}}) {
+    try {
+      read_stored_frame(path, k);
+      ADD_FAILURE() << "frame " << k << " was read";
+    } catch (const FrameOutOfRange& e) {
+      EXPECT_EQ(e.frame_count, 4);
+      EXPECT_NE(std::string(e.what()).find("holds 4 frames (0 .. 3, or -1 for the latest)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(StoredFrame, AFileWithoutContactsOrOmegaHasNeither) {
+  TempDir dir;
+  const std::string path = dir.file("few.h5");
+  OutputFields fields;
+  fields.angular_velocity = false;
+  write_run(path, 5, 2, 2, BoundaryType::walls, fields);
+  const StoredFrame f = read_stored_frame(path, -1);
+  EXPECT_FALSE(f.contacts.has_value());
+  EXPECT_FALSE(f.has_blocked);
+  EXPECT_EQ(f.index, 1);
 }
 
 TEST(TrajectoryWriter, ResumeTruncatesToTheCheckpointCounts) {

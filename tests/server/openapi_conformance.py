@@ -64,13 +64,23 @@ def load_operations(path):
     return ops, slugs
 
 
+def route_shape(path):
+    """A path with every parameter blanked: /v1/jobs/{id}/frames/{k} and the code's
+    /v1/jobs/([^/]+)/frames/([^/]+) compare equal."""
+    return re.sub(r"\{[^}]*\}", "{}", path.replace("([^/]+)", "{}"))
+
+
 def code_routes():
-    src = open(os.path.join(ROOT, "server/src/http_api.cpp")).read()
     routes = set()
-    # Literal routes only: the 405 refusals are registered from a table, not literals.
-    for m in re.finditer(r'server\.(Get|Post|Delete|Put|Patch)\(\s*(?:R"\((.*?)\)"|"([^"]*)")\s*,', src):
-        path = (m.group(2) or m.group(3)).replace("([^/]+)", "{id}")
-        routes.add((path, m.group(1).lower()))
+    # Every file of server/src registers routes (http_api.cpp and the route files it
+    # installs). Literal routes only: the 405 refusals are registered from a table.
+    src_dir = os.path.join(ROOT, "server/src")
+    for name in sorted(os.listdir(src_dir)):
+        if not name.endswith(".cpp"):
+            continue
+        src = open(os.path.join(src_dir, name)).read()
+        for m in re.finditer(r'server\.(Get|Post|Delete|Put|Patch)\(\s*(?:R"\((.*?)\)"|"([^"]*)")\s*,', src):
+            routes.add((route_shape(m.group(2) or m.group(3)), m.group(1).lower()))
     return routes
 
 
@@ -95,8 +105,9 @@ def request(base, method, path, body=None, headers=None):
 def main():
     ops, documented_slugs = load_operations(SPEC)
     failures = []
+    spec_shapes = {(route_shape(p), m) for p, m in ops}
     for route in sorted(code_routes()):
-        if route not in ops:
+        if route not in spec_shapes:
             failures.append(f"route {route[1].upper()} {route[0]} is in the code, not in the spec")
     for slug in sorted(code_slugs() - documented_slugs):
         failures.append(f"problem type {slug} is not documented under x-problem-types")
@@ -134,6 +145,7 @@ def main():
         order = sorted(ops, key=lambda k: (k[1] == "delete", k[0]))
         for path, method in order:
             concrete = path.replace("{id}", sweep if path.startswith("/v1/sweeps/") else job)
+            concrete = concrete.replace("{k}", "-1").replace("{asset}", "app.js")
             status, body = request(base, method, concrete, bodies.get((path, method)))
             declared = ops[(path, method)]
             print(f"{method.upper():6} {path:36} -> {status} (declared {sorted(declared)})")
@@ -145,7 +157,7 @@ def main():
                     failures.append(f"{method.upper()} {path} error is not problem+json")
             # the 404 side of every {id} route
             if "{id}" in path:
-                bad = path.replace("{id}", "..")
+                bad = path.replace("{id}", "..").replace("{k}", "-1")
                 status, _ = request(base, method, bad, bodies.get((path, method)))
                 if str(status) not in declared:
                     failures.append(f"{method.upper()} {bad} answered {status}, not declared")

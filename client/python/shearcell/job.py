@@ -124,6 +124,19 @@ class Job(Resource):
         """
         return EventStream(self._transport, self.id, after, **kwargs)
 
+    def frame(self, index: int = -1) -> Dict[str, Any]:
+        """One stored frame of the trajectory (``-1``: the latest, also while the job runs):
+        ``position`` [[x, y]], ``radius``, ``angular_velocity``, ``kind``, ``blocked`` (None
+        when not stored), ``contacts`` ({pair, normal_force, tangential_force, sliding} or
+        None), ``box``, ``lees_edwards_offset``, ``step``, ``time``, ``strain``, ``index``
+        and ``frame_count``. Raises NotFound past the last frame."""
+        if isinstance(index, bool) or not isinstance(index, int):
+            raise TypeError(f"a frame index is an int (-1 for the latest), not {index!r}")
+        doc = self._transport.json("GET", self._path(f"/frames/{index}"))
+        if not isinstance(doc, dict):
+            raise ProtocolError("the frames endpoint did not answer a JSON object")
+        return doc
+
     def cancel(self) -> Dict[str, Any]:
         """Ask the job to stop (idempotent); raises Conflict if it already finished."""
         doc = self._transport.json("POST", self._path("/cancel"))

@@ -16,9 +16,11 @@ struct TrajectoryLayout {
   static constexpr const char* contacts = "/contacts";
   static constexpr const char* parameters = "/parameters";
   static constexpr const char* creator_name = "shearcell";
-  /// Per-frame elements under /particles/discs, in the order they are written.
-  static constexpr std::array<const char*, 6> frame_elements = {
-      "position", "velocity", "angle", "angular_velocity", "force", "torque"};
+  /// Per-frame elements under /particles/discs, in the order they are written. `blocked`
+  /// (uint8, 1 where mu_c blocked the disc in the last force pass) goes with
+  /// angular_velocity: it tells a blocked disc from one that happens to have omega = 0.
+  static constexpr std::array<const char*, 7> frame_elements = {
+      "position", "velocity", "angle", "angular_velocity", "force", "torque", "blocked"};
   /// Columns of the per-frame /particles/discs/cell element (CellState, field by field):
   /// H5MD's box holds only edges and offset, a packing read from a frame needs the walls too.
   static std::vector<std::string> cell_columns() {

@@ -122,6 +122,10 @@ Snapshot TrajectoryReader::frame(std::int64_t index) const {
   pairs("velocity", d.vx, d.vy);
   single("angle", d.angle);
   single("angular_velocity", d.omega);
+  if (top.has(kDiscs + "/blocked/value")) {
+    auto ds = ExtendableDataset::open(file_.id(), kDiscs + "/blocked/value", ctx_);
+    d.blocked = ds.read<std::uint8_t>(k, 1);
+  }
   auto cell = ExtendableDataset::open(file_.id(), kDiscs + "/cell/value", ctx_);
   s.cell = TrajectoryLayout::cell_from_row(cell.read<double>(k, 1));
   H5Handle params = top.open_group("parameters");

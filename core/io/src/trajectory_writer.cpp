@@ -183,7 +183,9 @@ void TrajectoryWriter::Impl::create_layout(const TrajectoryHeader& h) {
     }
   };
   const bool wanted[] = {h.fields.position,         h.fields.velocity, h.fields.angle,
-                         h.fields.angular_velocity, h.fields.force,    h.fields.torque};
+                         h.fields.angular_velocity, h.fields.force,    h.fields.torque,
+                         h.fields.angular_velocity};
+  static_assert(std::size(wanted) == TrajectoryLayout::frame_elements.size());
   for (std::size_t k = 0; k < TrajectoryLayout::frame_elements.size(); ++k) {
     if (!wanted[k]) continue;
     const std::string name = TrajectoryLayout::frame_elements[k];
@@ -193,6 +195,12 @@ void TrajectoryWriter::Impl::create_layout(const TrajectoryHeader& h) {
     const bool vector = name == "position" || name == "velocity" || name == "force";
     std::vector<hsize_t> row{n};
     if (vector) row.push_back(2);
+    if (name == "blocked") {
+      auto ds = ExtendableDataset::create(g.get(), "value", H5T_NATIVE_UINT8, row, per_frame, ctx);
+      H5Location(ds.id(), ctx).set("meaning", "1 where mu_c blocked the disc's rotation");
+      frame_values.emplace(name, std::move(ds));
+      continue;
+    }
     auto ds = ExtendableDataset::create(g.get(), "value", H5T_NATIVE_DOUBLE, row, per_frame, ctx);
     H5Location(ds.id(), ctx).set("unit", name == "angle" ? "rad" : "scene units");
     frame_values.emplace(name, std::move(ds));
@@ -514,6 +522,12 @@ void TrajectoryWriter::write_frame(const Frame& frame) {
   write_pair("velocity", d.vx, d.vy);
   write_one("angle", d.angle);
   write_one("angular_velocity", d.omega);
+  if (auto it = m.frame_values.find("blocked"); it != m.frame_values.end()) {
+    m.scratch_u.assign(m.n, 0);
+    std::copy_n(d.blocked.begin(), std::min(d.blocked.size(), m.scratch_u.size()),
+                m.scratch_u.begin());
+    it->second.append(m.scratch_u.data(), 1, H5T_NATIVE_UINT8);
+  }
   if (m.frame_values.count("force") || m.frame_values.count("torque")) {
     if (d.fx.size() != m.n || d.torque.size() != m.n) {
       m.ctx.fail_with("write a frame", "the frame carries no forces", "");

@@ -60,6 +60,8 @@ class Job {
   /// The API view; full adds the scene and the summary (caller must not hold mutex).
   nlohmann::json to_json(bool full) const;
   JobState current_state() const;
+  /// The scene's `name`, or null: what a job list shows without the whole scene.
+  nlohmann::json scene_name() const;
 };
 
 }  // namespace shearcell::server

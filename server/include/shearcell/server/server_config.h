@@ -30,6 +30,7 @@ struct ServerConfig {
   std::string log_level = "info";
   double heartbeat_s = 5;  ///< stream heartbeat interval (frees threads of dead clients)
   double max_wait_s = 30;  ///< upper bound of the observables long-poll
+  std::string web_dir;     ///< the built dashboard; "" = found next to the executable
 };
 
 /// Result of reading argv: a config, or a message (and whether it was --help).

@@ -1,0 +1,52 @@
+# cmake -DNPM=... -DSRC=web -DEXAMPLES=api/examples -DNPM_DIR=... -DOUT=... -P build_dashboard.cmake
+# Runs `npm ci` only when the installed uPlot is missing or differs from the lockfile, so
+# a build tree that has its node_modules builds offline. Any npm failure leaves the
+# dashboard unbuilt (with a warning) rather than failing the daemon's build.
+file(READ ${SRC}/package-lock.json lock)
+string(JSON want GET "${lock}" packages node_modules/uplot version)
+set(have "")
+if(EXISTS ${NPM_DIR}/node_modules/uplot/package.json)
+  file(READ ${NPM_DIR}/node_modules/uplot/package.json installed)
+  string(JSON have GET "${installed}" version)
+endif()
+
+function(not_built why)
+  message(WARNING "web dashboard not built: ${why}")
+  file(REMOVE ${OUT}/index.html)
+  return()
+endfunction()
+
+if(NOT have STREQUAL want)
+  if(NOT NPM)
+    not_built("npm is not installed (./scripts/install-deps.sh installs it)")
+    return()
+  endif()
+  file(MAKE_DIRECTORY ${NPM_DIR})
+  file(COPY ${SRC}/package.json ${SRC}/package-lock.json DESTINATION ${NPM_DIR})
+  execute_process(COMMAND ${NPM} ci --prefer-offline --no-audit --no-fund --loglevel=error
+                  WORKING_DIRECTORY ${NPM_DIR} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    not_built("npm ci failed (${rc}) in ${NPM_DIR}")
+    return()
+  endif()
+endif()
+
+file(MAKE_DIRECTORY ${OUT})
+set(dist ${NPM_DIR}/node_modules/uplot/dist)
+file(GLOB pages ${SRC}/src/*)
+# Examples as example-<name>.json plus their list, for the submit page's picker.
+file(GLOB scenes ${EXAMPLES}/*.json)
+set(names "")
+foreach(scene ${scenes})
+  get_filename_component(name ${scene} NAME_WE)
+  configure_file(${scene} ${OUT}/example-${name}.json COPYONLY)
+  list(APPEND names "\"${name}\"")
+endforeach()
+list(JOIN names ", " joined)
+file(WRITE ${OUT}/examples.json.tmp "[${joined}]\n")
+configure_file(${OUT}/examples.json.tmp ${OUT}/examples.json COPYONLY)
+file(REMOVE ${OUT}/examples.json.tmp)
+foreach(f ${dist}/uPlot.iife.min.js ${dist}/uPlot.min.css ${pages})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${OUT}/${name} COPYONLY)
+endforeach()
