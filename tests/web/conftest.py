@@ -112,6 +112,7 @@ def screenshot(driver, name: str) -> Path:
     size = driver.get_window_size()
     height = driver.execute_script("return document.documentElement.scrollHeight")
     driver.set_window_size(size["width"], max(size["height"], min(int(height) + 120, 6000)))
+    driver.execute_script("window.scrollTo(0, 0)")
     try:
         driver.save_screenshot(str(path))
     finally:

@@ -39,6 +39,25 @@ def text_of(driver, css: str) -> str:
         "const e = document.querySelector(arguments[0]); return e ? e.textContent : '';", css)
 
 
+def texts(driver, css: str) -> list:
+    return driver.execute_script(
+        "return [...document.querySelectorAll(arguments[0])].map(e => e.textContent);", css)
+
+
+def attrs(driver, css: str, name: str) -> list:
+    return driver.execute_script(
+        "return [...document.querySelectorAll(arguments[0])].map(e => e.getAttribute(arguments[1]));", css, name)
+
+
+def click(driver, css: str) -> None:
+    """Clicks an element the page re-renders on every event (no stale handle)."""
+    driver.execute_script("document.querySelector(arguments[0]).click();", css)
+
+
+def enabled(driver, css: str) -> bool:
+    return driver.execute_script("const e = document.querySelector(arguments[0]); return !!e && !e.disabled;", css)
+
+
 def state_of(driver) -> str:
     return text_of(driver, ".job-header .state")
 
@@ -126,7 +145,6 @@ def test_example_job_live_curves_packing_and_stream_resume(browser, daemon, cons
     last = job.frame(-1)
     wait(browser, 20).until(lambda d: d.find_element(By.ID, "packing").get_attribute("data-frame") == str(last["index"]))
     assert f"step {last['step']}" in browser.find_element(By.ID, "frame-info").text
-    browser.find_element(By.ID, "packing").location_once_scrolled_into_view
     screenshot(browser, "job-finished")
     assert console.errors() == []
 
@@ -134,7 +152,10 @@ def test_example_job_live_curves_packing_and_stream_resume(browser, daemon, cons
 def test_packing_with_contact_forces_and_a_chosen_frame(browser, daemon, console) -> None:
     job_id = submit_from_page(browser, daemon, small_scene(0.05))
     wait(browser, 90).until(lambda d: state_of(d) == "succeeded")
-    wait(browser, 20).until(lambda d: "contacts" in d.find_element(By.ID, "frame-info").text)
+    last = shearcell.Client(daemon.url).job(job_id).frame(-1)
+    assert len(last["contacts"]["pair"]) > 0
+    wait(browser, 20).until(lambda d: d.find_element(By.ID, "packing").get_attribute("data-frame") == str(last["index"]))
+    assert f"{len(last['contacts']['pair'])} contacts" in browser.find_element(By.ID, "frame-info").text
     with_forces = canvas_coverage(browser)
     assert with_forces["dark"] > 0.002, with_forces  # the force chains
     browser.find_element(By.ID, "show-contacts").click()
@@ -150,7 +171,6 @@ def test_packing_with_contact_forces_and_a_chosen_frame(browser, daemon, console
     first = shearcell.Client(daemon.url).job(job_id).frame(0)
     assert f"step {first['step']}" in browser.find_element(By.ID, "frame-info").text
     Select(browser.find_element(By.ID, "color-by")).select_by_value("omega")
-    browser.find_element(By.ID, "packing").location_once_scrolled_into_view
     screenshot(browser, "packing-omega")
     assert console.errors() == []
 
@@ -177,12 +197,13 @@ def test_a_refused_scene_shows_each_pointer_and_message(browser, daemon, console
 def test_cancel_then_delete_a_running_job(browser, daemon, console) -> None:
     job_id = submit_from_page(browser, daemon, long_scene(5.0))
     wait(browser, 60).until(lambda d: state_of(d) == "running")
-    browser.find_element(By.ID, "job-cancel").click()
+    click(browser, "#job-cancel")
     wait(browser, 60).until(lambda d: state_of(d) == "cancelled")
-    wait(browser, 10).until(lambda d: d.find_element(By.ID, "job-delete").is_enabled())
+    wait(browser, 10).until(lambda d: enabled(d, "#job-delete"))
     assert shearcell.Client(daemon.url).job(job_id).status()["state"] == "cancelled"
     screenshot(browser, "job-cancelled")
-    browser.find_element(By.ID, "job-delete").click()
+    click(browser, "#job-delete")
+    wait(browser, 5).until(EC.alert_is_present())
     browser.switch_to.alert.accept()
     wait(browser, 10).until(lambda d: d.current_url.endswith("#/jobs"))
     with pytest.raises(shearcell.NotFound):
@@ -195,27 +216,27 @@ def test_job_list_filters_by_state_and_tag(browser, daemon, console) -> None:
     tagged = client.submit(small_scene(0.02), tags={"suite": "web", "role": "listed"})
     tagged.wait(progress=False, timeout=90)
     open_page(browser, daemon, "/jobs")
-    wait(browser, 10).until(lambda d: d.find_elements(By.CSS_SELECTOR, f'tr[data-job="{tagged.id}"]'))
-    row = browser.find_element(By.CSS_SELECTOR, f'tr[data-job="{tagged.id}"]')
-    assert "role:listed" in row.text and "client-test" in row.text and "succeeded" in row.text
+    wait(browser, 10).until(lambda d: text_of(d, f'tr[data-job="{tagged.id}"]'))
+    row = text_of(browser, f'tr[data-job="{tagged.id}"]')
+    assert "role:listed" in row and "client-test" in row and "succeeded" in row, row
     Select(browser.find_element(By.ID, "filter-state")).select_by_value("cancelled")
     wait(browser, 10).until(lambda d: "state=cancelled" in d.current_url)
     wait(browser, 10).until(lambda d: "refreshed" in d.find_element(By.ID, "jobs-status").text
                             or "no job" in d.find_element(By.ID, "jobs-status").text)
-    states = {e.text for e in browser.find_elements(By.CSS_SELECTOR, "#jobs-body .state")}
+    states = set(texts(browser, "#jobs-body .state"))
     assert states <= {"cancelled"}, states
     open_page(browser, daemon, "/jobs?tag=role:listed")
-    wait(browser, 10).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#jobs-body tr"))
-    assert [r.get_attribute("data-job") for r in browser.find_elements(By.CSS_SELECTOR, "#jobs-body tr")] == [tagged.id]
+    wait(browser, 10).until(lambda d: attrs(d, "#jobs-body tr", "data-job"))
+    assert attrs(browser, "#jobs-body tr", "data-job") == [tagged.id]
     open_page(browser, daemon, "/jobs")
-    wait(browser, 10).until(lambda d: len(d.find_elements(By.CSS_SELECTOR, "#jobs-body tr")) >= 3)
+    wait(browser, 10).until(lambda d: len(attrs(d, "#jobs-body tr", "data-job")) >= 3)
     screenshot(browser, "jobs")
     assert console.errors() == []
 
 
 def test_sweep_page_plots_the_table_with_its_fit_and_links(browser, daemon, console) -> None:
     open_page(browser, daemon, "/submit")
-    paste(browser, small_scene(0.2))  # long enough for a critical state, about 1 s a run
+    paste(browser, small_scene(0.4))  # long enough for a critical state, about 2 s a run
     browser.find_element(By.ID, "sweep-parameter").send_keys("/contact/rotation_threshold/mu_c")
     browser.find_element(By.ID, "sweep-values").send_keys("0.1, 0.3, 0.6")
     browser.find_element(By.ID, "sweep-seeds").send_keys("1, 2")
@@ -225,18 +246,18 @@ def test_sweep_page_plots_the_table_with_its_fit_and_links(browser, daemon, cons
     sweep_id = browser.current_url.split("/sweep/")[-1]
     wait(browser, 120).until(lambda d: text_of(d, "h1 .state") == "succeeded")
     sweep = shearcell.Client(daemon.url).get_sweep(sweep_id).document
-    links = browser.find_elements(By.CSS_SELECTOR, "#sweep-table a")
-    assert sorted(a.get_attribute("href").split("/job/")[-1] for a in links) == sorted(j["job_id"] for j in sweep["jobs"])
+    links = attrs(browser, "#sweep-table a", "href")
+    assert sorted(a.split("/job/")[-1] for a in links) == sorted(j["job_id"] for j in sweep["jobs"])
     assert len(links) == 6
     # One point per value whose runs reached a critical state, as the sweep table has it.
     plotted = [r for r in sweep["table"] if "mu_star" in r["quantities"]]
     assert plotted, sweep["table"]
     wait(browser, 10).until(lambda d: points(d, "sweep-chart") >= len(plotted))
-    rows = browser.find_elements(By.CSS_SELECTOR, "#sweep-table tbody tr")
+    rows = texts(browser, "#sweep-table tbody tr")
     assert len(rows) == 3
     first = sweep["table"][0]["quantities"].get("mu_star")
     if first:
-        assert f"{first['mean']:.4g}"[:4] in rows[0].text, (rows[0].text, first)
+        assert f"{first['mean']:.4g}"[:4] in rows[0], (rows[0], first)
     fit_text = text_of(browser, "#sweep-fit")
     if sweep["fit"] and sweep["fit"].get("parameters"):
         a = sweep["fit"]["parameters"]["A"]["value"]
@@ -244,7 +265,7 @@ def test_sweep_page_plots_the_table_with_its_fit_and_links(browser, daemon, cons
     else:
         assert "not converged" in fit_text or "fit" in fit_text, fit_text
     screenshot(browser, "sweep")
-    links[0].click()
+    click(browser, "#sweep-table a")
     wait(browser, 10).until(lambda d: "/job/" in d.current_url)
     wait(browser, 20).until(lambda d: "ended" in d.find_element(By.ID, "stream-status").text)
     wait(browser, 20).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#distributions .chart"))

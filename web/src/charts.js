@@ -79,6 +79,13 @@ function errorBarPlugin(chart) {
 const logTicks = (u, splits) => splits.map((v) => (v == null ? "" :
   v >= 0.01 && v < 1e4 ? String(+v.toPrecision(3)) : v.toExponential(0)));
 
+// A 5% margin (or ±1 around a single value) so points on the edges stay visible.
+function padded(lo, hi) {
+  if (lo == null || hi == null) return [0, 1];
+  const span = hi - lo || Math.abs(hi) || 1;
+  return [lo - 0.05 * span, hi + 0.05 * span];
+}
+
 export class Chart {
   // series: [{label, points?: bool, dash?: [..]}]; options: {title, x, logX, logY, height}
   constructor(container, { title, x, series, logX = false, logY = false, height = 220, onPick }) {
@@ -91,7 +98,10 @@ export class Chart {
       title,
       width: chartWidth(container),
       height,
-      scales: { x: { time: false, distr: logX ? 3 : 1 }, y: { distr: logY ? 3 : 1 } },
+      scales: {
+        x: { time: false, distr: logX ? 3 : 1, range: logX ? undefined : (u, lo, hi) => padded(lo, hi) },
+        y: { distr: logY ? 3 : 1, range: logY ? undefined : (u, lo, hi) => this.yRange(lo, hi) },
+      },
       axes: [{ label: x, values: logX ? logTicks : undefined }, { size: 60, values: logY ? logTicks : undefined }],
       legend: { live: true },
       cursor: { drag: { x: true, y: false } },
@@ -116,6 +126,19 @@ export class Chart {
       };
     }
     this.plot = new uPlot(opts, this.data, container);
+  }
+
+  // The data's y span widened to hold every error bar, with a margin.
+  yRange(lo, hi) {
+    (this.errors || []).forEach((errs, i) => {
+      if (!errs) return;
+      this.data[i + 1].forEach((y, k) => {
+        if (y == null || errs[k] == null) return;
+        lo = Math.min(lo, y - errs[k]);
+        hi = Math.max(hi, y + errs[k]);
+      });
+    });
+    return padded(lo, hi);
   }
 
   // Appends one x with a value per series (null for a gap).

@@ -21,7 +21,7 @@ export function sweepPage(main, id) {
   const tableBox = el("div", { id: "sweep-table" });
   main.append(header, el("div", { class: "toolbar" }, el("label", {}, "quantity ", quantity)),
     chartBox, fitBox, tableBox);
-  quantity.addEventListener("change", () => { if (chart) chart.destroy(); chart = null; render(); });
+  quantity.addEventListener("change", render);
 
   const numeric = (v) => typeof v === "number";
 
@@ -57,6 +57,10 @@ export function sweepPage(main, id) {
     // One x axis for both: the points at their values, the curve between them.
     const allX = [...new Set([...xs, ...curveX])].sort((a, b) => a - b);
     const at = (x, keys, vals) => { const i = keys.indexOf(x); return i >= 0 ? vals[i] : null; };
+    if (chart && chart.quantity !== q) {
+      chart.destroy();
+      chart = null;
+    }
     if (!chart) {
       chart = new Chart(chartBox, {
         title: `${q} against ${sweep.parameter}`, x: sweep.parameter, height: 300,
@@ -67,6 +71,7 @@ export function sweepPage(main, id) {
           if (job) location.hash = `#/job/${job.job_id}`;
         },
       });
+      chart.quantity = q;
     }
     chart.replace(allX, [allX.map((x) => at(x, xs, means)), allX.map((x) => at(x, curveX, curveY))]);
     chart.setErrors([allX.map((x) => at(x, xs, errors)), null]);
