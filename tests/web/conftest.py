@@ -75,8 +75,12 @@ def browser(tmp_path_factory: pytest.TempPathFactory):
                  "--disable-dev-shm-usage", "--window-size=1400,1800", f"--user-data-dir={profile}"):
         options.add_argument(flag)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    downloads = tmp_path_factory.mktemp("downloads")
+    options.add_experimental_option("prefs", {"download.default_directory": str(downloads),
+                                              "download.prompt_for_download": False})
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
     driver.set_page_load_timeout(30)
+    driver.download_dir = downloads
     yield driver
     driver.quit()
 

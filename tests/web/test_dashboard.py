@@ -91,6 +91,23 @@ def canvas_coverage(driver) -> dict:
     """)
 
 
+# Share of the disc pixels not in the most common colour (0 when every disc has one colour).
+OTHER_COLOURS = """
+    const c = document.getElementById('packing');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const count = new Map();
+    let discs = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, g, b] = [d[i], d[i + 1], d[i + 2]];
+      if ((r > 240 && g > 240 && b > 230) || (r < 40 && g < 40 && b < 40)) continue;
+      const key = (r >> 4) + ',' + (g >> 4) + ',' + (b >> 4);
+      count.set(key, (count.get(key) || 0) + 1);
+      discs++;
+    }
+    return 1 - Math.max(...count.values()) / discs;
+"""
+
+
 def submit_from_page(driver, daemon, scene) -> str:
     open_page(driver, daemon, "/submit")
     paste(driver, scene)
@@ -150,7 +167,10 @@ def test_example_job_live_curves_packing_and_stream_resume(browser, daemon, cons
 
 
 def test_packing_with_contact_forces_and_a_chosen_frame(browser, daemon, console) -> None:
-    job_id = submit_from_page(browser, daemon, small_scene(0.05))
+    scene = small_scene(0.05)
+    # A low threshold leaves discs rotating (at 0.5 every disc in contact is blocked).
+    scene["contact"]["rotation_threshold"]["mu_c"] = 0.02
+    job_id = submit_from_page(browser, daemon, scene)
     wait(browser, 90).until(lambda d: state_of(d) == "succeeded")
     last = shearcell.Client(daemon.url).job(job_id).frame(-1)
     assert len(last["contacts"]["pair"]) > 0
@@ -158,6 +178,7 @@ def test_packing_with_contact_forces_and_a_chosen_frame(browser, daemon, console
     assert f"{len(last['contacts']['pair'])} contacts" in browser.find_element(By.ID, "frame-info").text
     with_forces = canvas_coverage(browser)
     assert with_forces["dark"] > 0.002, with_forces  # the force chains
+    screenshot(browser, "packing-forces")
     browser.find_element(By.ID, "show-contacts").click()
     without = canvas_coverage(browser)
     assert without["dark"] < with_forces["dark"] / 2, (without, with_forces)
@@ -170,8 +191,21 @@ def test_packing_with_contact_forces_and_a_chosen_frame(browser, daemon, console
     assert not browser.find_element(By.ID, "frame-follow").is_selected()
     first = shearcell.Client(daemon.url).job(job_id).frame(0)
     assert f"step {first['step']}" in browser.find_element(By.ID, "frame-info").text
+    # |omega| colours: frame 0 is at rest (one colour), the last frame is not.
     Select(browser.find_element(By.ID, "color-by")).select_by_value("omega")
+    at_rest = browser.execute_script(OTHER_COLOURS)
+    follow = browser.find_element(By.ID, "frame-follow")
+    follow.click()
+    wait(browser, 10).until(lambda d: d.find_element(By.ID, "packing").get_attribute("data-frame") == str(last["index"]))
+    moving = browser.execute_script(OTHER_COLOURS)
+    assert moving > at_rest + 0.1, (at_rest, moving)
     screenshot(browser, "packing-omega")
+    # The trajectory download: fetched with the header, saved whole as <id>.h5.
+    click(browser, "#job-download")
+    saved = browser.download_dir / f"{job_id}.h5"
+    wait(browser, 30).until(lambda d: saved.exists() and not list(browser.download_dir.glob("*.crdownload")))
+    reference = shearcell.Client(daemon.url).job(job_id).download(browser.download_dir / "reference.h5")
+    assert saved.read_bytes() == reference.read_bytes()
     assert console.errors() == []
 
 

@@ -38,7 +38,10 @@ export function drawPacking(canvas, frame, { colorBy = "blocked", showContacts =
   ctx.fillStyle = "#f7f7f2";
   ctx.fillRect(X(0), Y(y1), lx * scale, (y1 - y0) * scale);
 
-  const omegaMax = frame.angular_velocity.reduce((a, w) => Math.max(a, Math.abs(w)), 0) || 1;
+  // The colour scale ends at the 90th percentile of |omega|: a few fast spinners would
+  // otherwise leave every other disc at the dark end.
+  const spins = frame.angular_velocity.filter((_, i) => frame.kind[i] === 0).map(Math.abs).sort((a, b) => a - b);
+  const omegaMax = spins[Math.floor(0.9 * (spins.length - 1))] || spins[spins.length - 1] || 1;
   const colorOf = (i) => {
     if (frame.kind[i] !== 0) return WALL;
     if (colorBy === "omega") return rampColor(Math.abs(frame.angular_velocity[i]) / omegaMax);
