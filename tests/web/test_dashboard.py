@@ -209,12 +209,17 @@ def test_packing_with_contact_forces_and_a_chosen_frame(browser, daemon, console
     assert console.errors() == []
 
 
-def test_a_refused_scene_shows_each_pointer_and_message(browser, daemon, console) -> None:
+def test_a_refused_scene_shows_each_pointer_and_message(browser, daemon, console, tmp_path) -> None:
     bad = small_scene()
     bad["particles"]["count"] = -3
     bad["contact"]["normal"]["stiffnes"] = 1.0
     open_page(browser, daemon, "/submit")
-    paste(browser, bad)
+    # Uploaded as a file, the way a user picks one from disk.
+    upload = tmp_path / "bad_scene.json"
+    upload.write_text(json.dumps(bad))
+    browser.find_element(By.ID, "scene-file").send_keys(str(upload))
+    wait(browser, 10).until(lambda d: d.find_element(By.ID, "scene-text").get_attribute("value"))
+    assert json.loads(browser.find_element(By.ID, "scene-text").get_attribute("value")) == bad
     browser.find_element(By.ID, "submit-job").click()
     box = wait(browser, 15).until(EC.visibility_of_element_located((By.CSS_SELECTOR, "#submit-result .problem")))
     assert "422" in box.text
@@ -248,7 +253,9 @@ def test_cancel_then_delete_a_running_job(browser, daemon, console) -> None:
 def test_job_list_filters_by_state_and_tag(browser, daemon, console) -> None:
     client = shearcell.Client(daemon.url)
     tagged = client.submit(small_scene(0.02), tags={"suite": "web", "role": "listed"})
-    tagged.wait(progress=False, timeout=90)
+    untagged = client.submit(small_scene(0.02))
+    for job in (tagged, untagged):
+        job.wait(progress=False, timeout=90)
     open_page(browser, daemon, "/jobs")
     wait(browser, 10).until(lambda d: text_of(d, f'tr[data-job="{tagged.id}"]'))
     row = text_of(browser, f'tr[data-job="{tagged.id}"]')
@@ -262,6 +269,20 @@ def test_job_list_filters_by_state_and_tag(browser, daemon, console) -> None:
     open_page(browser, daemon, "/jobs?tag=role:listed")
     wait(browser, 10).until(lambda d: attrs(d, "#jobs-body tr", "data-job"))
     assert attrs(browser, "#jobs-body tr", "data-job") == [tagged.id]
+    # Paging with the daemon's page tokens: two pages of two, then back.
+    everything = [j.id for j in client.jobs()]
+    assert len(everything) >= 4
+    open_page(browser, daemon, "/jobs?limit=2")
+    wait(browser, 10).until(lambda d: len(attrs(d, "#jobs-body tr", "data-job")) == 2)
+    page1 = attrs(browser, "#jobs-body tr", "data-job")
+    click(browser, "#page-next")
+    wait(browser, 10).until(lambda d: attrs(d, "#jobs-body tr", "data-job") not in ([], page1))
+    page2 = attrs(browser, "#jobs-body tr", "data-job")
+    assert page1 + page2 == everything[:4]
+    assert enabled(browser, "#page-prev")
+    click(browser, "#page-prev")
+    wait(browser, 10).until(lambda d: attrs(d, "#jobs-body tr", "data-job") == page1)
+    assert not enabled(browser, "#page-prev")
     open_page(browser, daemon, "/jobs")
     wait(browser, 10).until(lambda d: len(attrs(d, "#jobs-body tr", "data-job")) >= 3)
     screenshot(browser, "jobs")
@@ -299,6 +320,10 @@ def test_sweep_page_plots_the_table_with_its_fit_and_links(browser, daemon, cons
     else:
         assert "not converged" in fit_text or "fit" in fit_text, fit_text
     screenshot(browser, "sweep")
+    # Any quantity of the table against the swept value.
+    Select(browser.find_element(By.ID, "sweep-quantity")).select_by_value("solid_fraction")
+    wait(browser, 10).until(lambda d: "solid_fraction against" in text_of(d, "#sweep-chart"))
+    assert "solid_fraction mean" in text_of(browser, "#sweep-table thead")
     click(browser, "#sweep-table a")
     wait(browser, 10).until(lambda d: "/job/" in d.current_url)
     wait(browser, 20).until(lambda d: "ended" in d.find_element(By.ID, "stream-status").text)

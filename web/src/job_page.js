@@ -50,7 +50,7 @@ export function jobPage(main, id) {
   const frameInput = el("input", { id: "frame-index", type: "number", value: -1, min: -1, step: 1 });
   const follow = el("input", { id: "frame-follow", type: "checkbox", checked: true });
   const colorBy = el("select", { id: "color-by" },
-    el("option", { value: "blocked" }, "blocked (red) / rotating (blue)"),
+    el("option", { value: "blocked" }, "blocked by μ_c (red) / free to rotate (blue)"),
     el("option", { value: "omega" }, "|ω| (dark → bright, bright from the 90th percentile)"));
   const contactsBox = el("input", { id: "show-contacts", type: "checkbox", checked: true });
   const frameInfo = el("p", { id: "frame-info", class: "muted" }, "no frame loaded yet");

@@ -9,6 +9,7 @@ const REFRESH_MS = 2000;
 export function jobsPage(main, query) {
   const state = query.get("state") || "";
   const tag = query.get("tag") || "";
+  const limit = query.get("limit") || "20";  // page size; #/jobs?limit=N
   const pages = [""];  // page tokens of the pages seen, for "previous"
   let page = 0;
   let timer = null;
@@ -19,6 +20,7 @@ export function jobsPage(main, query) {
   const tagInput = el("input", { id: "filter-tag", placeholder: "tag KEY:VALUE", value: tag });
   const apply = () => {
     const q = new URLSearchParams();
+    if (limit !== "20") q.set("limit", limit);
     if (stateSelect.value) q.set("state", stateSelect.value);
     if (tagInput.value.trim()) q.set("tag", tagInput.value.trim());
     location.hash = "#/jobs" + (q.toString() ? "?" + q : "");
@@ -54,7 +56,7 @@ export function jobsPage(main, query) {
 
   async function refresh() {
     clearTimeout(timer);
-    const q = new URLSearchParams({ limit: "20" });
+    const q = new URLSearchParams({ limit });
     if (state) q.set("state", state);
     if (tag) q.set("tag", tag);
     if (pages[page]) q.set("page_token", pages[page]);
