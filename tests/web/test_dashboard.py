@@ -122,6 +122,10 @@ def test_example_job_live_curves_packing_and_stream_resume(browser, daemon, cons
     wait(browser, 10).until(lambda d: '"quick-shear"' in d.find_element(By.ID, "scene-text").get_attribute("value"))
     example = json.loads((REPO / "api" / "examples" / "quick_shear.json").read_text())
     assert json.loads(browser.find_element(By.ID, "scene-text").get_attribute("value")) == example
+    # Edited before submitting, as a user would: sheared to 0.25 instead of 0.5, so the
+    # suite stays within its time budget (half the steps of the example).
+    example["protocol"][1]["strain"] = 0.25
+    paste(browser, example)
     browser.find_element(By.ID, "submit-job").click()
     wait(browser, 15).until(lambda d: "/job/" in d.current_url)
     job_id = browser.current_url.split("/job/")[-1]
