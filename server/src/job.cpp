@@ -35,6 +35,7 @@ nlohmann::json Job::status_locked() const {
 }
 
 void Job::release_finished_locked() {
+  kept_scene_name = scene_name();
   events.release();
   scene_doc = nlohmann::json();
   scene = Scene{};
@@ -56,6 +57,12 @@ nlohmann::json Job::scene_document_locked() const {
   if (!DurableFile::read((std::filesystem::path(dir) / "scene.json").string(), text)) return {};
   auto doc = nlohmann::json::parse(text, nullptr, false);
   return doc.is_discarded() ? nlohmann::json() : doc;
+}
+
+nlohmann::json Job::scene_name() const {
+  if (!scene_doc.is_object()) return kept_scene_name;  // released: the name was kept
+  const auto it = scene_doc.find("name");
+  return it != scene_doc.end() && it->is_string() ? *it : nlohmann::json();
 }
 
 JobState Job::current_state() const {
@@ -80,6 +87,7 @@ nlohmann::json Job::to_json(bool full) const {
                       {"state", to_string(state)},
                       {"created_at", created_at},
                       {"tags", tags},
+                      {"scene_name", scene_name()},
                       {"sweep_id", or_null(sweep_id)},
                       {"progress", progress},
                       {"timings", timings},

@@ -136,6 +136,7 @@ std::vector<std::shared_ptr<Job>> JobStore::load_all(bool repair) {
     job->events.open(job_file(id, "events.ndjson"), !finished, repair);
     job->log_file.open(job_file(id, "log.txt"));
     if (finished) {
+      job->kept_scene_name = job->scene_name();
       job->scene_doc = nlohmann::json();
       job->summary = nlohmann::json();
       job->summary_on_disk = true;

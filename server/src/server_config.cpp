@@ -46,7 +46,7 @@ std::string usage_text() {
          "                  [--max-scene-steps N (1e9)] [--max-output-bytes B (1e10)]\n"
          "                  [--max-job-seconds S (604800; 0 = none)]\n"
          "                  [--header-timeout-s S (5)] [--max-connections-per-client N (8)]\n"
-         "                  [--log-level debug|info|warn|error]\n"
+         "                  [--log-level debug|info|warn|error] [--web-dir DIR]\n"
          "defaults: 127.0.0.1:8080, ./data, 1 worker x 1 thread at nice +10; port 0 = ephemeral\n";
 }
 
@@ -137,6 +137,10 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
       {"--max-disk", Setter([&](const std::string& v) { return parse_number(v, c.max_disk); })},
       {"--heartbeat-s", Setter([&](const std::string& v) {
          return parse_double(v, c.heartbeat_s) && c.heartbeat_s >= 0.05 && c.heartbeat_s <= 300;
+       })},
+      {"--web-dir", Setter([&](const std::string& v) {
+         c.web_dir = v;
+         return !v.empty();
        })},
       {"--log-level", Setter([&](const std::string& v) {
          c.log_level = v;

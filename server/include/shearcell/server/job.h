@@ -30,6 +30,7 @@ class Job {
   // Fixed at creation; scene_doc and scene are dropped once the job has finished
   // (release_finished_locked, under mutex) and scene.json is read again when needed.
   nlohmann::json scene_doc;  ///< the scene as submitted
+  nlohmann::json kept_scene_name;  ///< the scene's name, kept when scene_doc is released
   Scene scene;
   std::map<std::string, std::string> tags;
   std::string idempotency_key;
@@ -69,6 +70,8 @@ class Job {
   /// The API view; full adds the scene and the summary (caller must not hold mutex).
   nlohmann::json to_json(bool full) const;
   JobState current_state() const;
+  /// The scene's `name`, or null: what a job list shows without the whole scene.
+  nlohmann::json scene_name() const;
 };
 
 }  // namespace shearcell::server
