@@ -626,18 +626,37 @@ components:
               seed: {type: integer}
               job_id: {type: string}
               state: {type: string}
+        partial:
+          type: boolean
+          description: "true while any row is not complete: a job of the sweep is unfinished, failed, deleted, or ended without a critical state (each is listed in its row's missing)."
         table:
           type: array
           description: |
-            One row per value. quantities.<name> = mean over the seeds of the runs'
-            critical-state means; error = max(3 standard errors of the seed means, the runs'
-            error bars propagated through the mean).
+            One row per value, always, in submission order. quantities.<name> = mean over
+            the seeds whose run reached a critical state of their critical-state means;
+            error = max(3 standard errors of the seed means, the runs' error bars propagated
+            through the mean). A value none of whose runs reached one has empty quantities
+            and a reason.
           items:
             type: object
+            required: [value, complete, quantities, missing]
             properties:
               value: {}
               runs_succeeded: {type: integer}
               critical_state_reached: {type: integer}
+              complete: {type: boolean, description: every job of the value reached a critical state}
+              reason: {type: string, description: "only when quantities is empty: why (the first job's reason)"}
+              missing:
+                type: array
+                description: The jobs of this value that add nothing to quantities, and why.
+                items:
+                  type: object
+                  required: [job_id, state, reason]
+                  properties:
+                    job_id: {type: string}
+                    seed: {type: integer}
+                    state: {type: string}
+                    reason: {type: string, description: "the job's state and failure, or the critical-state detector's verdict with its numbers"}
               quantities:
                 type: object
                 additionalProperties:
@@ -649,13 +668,25 @@ components:
                     seeds: {type: integer}
         fit:
           type: [object, "null"]
-          description: "saturating_exponential: mu_star = A - B exp(-C x), weighted by the table's error bars."
+          description: |
+            saturating_exponential: mu_star = A - B exp(-C x) over the values with a critical
+            state, weighted by 1/sigma^2 with sigma = error / 3 (the table's bars are 3
+            standard errors), under A > 0, 0 <= B <= A, C in c_range (core/analysis
+            saturating_fit.h). Needs 4 points. converged is false with the reason in message
+            when there are too few points, a parameter sits on a bound, or the covariance is
+            singular; parameters, chi2 and reduced_chi2 are then absent and no curve is to be
+            drawn.
           properties:
             model: {type: string}
             formula: {type: string}
+            bounds: {type: string}
             points: {type: integer}
             converged: {type: boolean}
             message: {type: string}
+            dof: {type: integer}
+            chi2: {type: number}
+            reduced_chi2: {type: number, description: chi2 / dof; ~1 when the points scatter as their error bars say}
+            c_range: {type: array, items: {type: [number, "null"]}, minItems: 2, maxItems: 2}
             parameters:
               type: object
               properties:

@@ -37,6 +37,7 @@ start_daemon() {
 $PY - > "$WORK/scene.json" <<'PY'
 import json
 scene = json.load(open("api/examples/quick_shear.json"))
+scene["protocol"][1].pop("until", None)  # measured over a fixed strain, not to the critical state
 scene["protocol"][1]["strain"] = 0.2  # the figures in docs/service.md were measured so
 scene["output"]["observables_every"] = {"strain": 0.001}
 print(json.dumps(scene))

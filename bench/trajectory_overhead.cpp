@@ -128,6 +128,7 @@ int main(int argc, char** argv) {
   // 2. The shear stage for a fixed number of steps, with the scene's output schedule.
   Scene run = scene;
   shear.strain.reset();
+  shear.until = {};  // a fixed number of steps, never cut short by the critical state
   shear.steps = opt.steps;
   run.protocol = {shear};
   const std::string path = opt.dir + "/trajectory_overhead_" + std::to_string(::getpid()) + ".h5";

@@ -122,7 +122,7 @@ int run_command(const std::vector<std::string>& args) {
   CancelToken cancel;
   ProgressBar bar(stderr, tty);
   RunMonitor monitor(bar, cancel, stop_after);
-  analysis::RunAnalysis analysis;
+  analysis::RunAnalysis analysis(analysis::analysis_options_for(scene));
   io::RecorderOptions rec;
   rec.trajectory_path = *out;
   rec.checkpoint_path = checkpoint;

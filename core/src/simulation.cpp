@@ -73,6 +73,9 @@ struct Simulation::Impl {
   bool torque_active = false, spin_any = false;
   bool barostat_x = false, barostat_y = false;
   double shear_target_rate = 0;
+  /// The observer declared the critical state of this shear stage (until.critical_state).
+  /// Not in the cursor: a resumed run asks again at its next record.
+  bool observer_ended_stage = false;
 
   // bookkeeping of the neighbour list (derived)
   std::vector<double> disp_x, disp_y;
@@ -287,6 +290,7 @@ struct Simulation::Impl {
     cursor.stage_step = 0;
     cursor.stage_time = 0;
     cursor.stage_strain = 0;
+    observer_ended_stage = false;
     cursor.compress_phase = 0;
     configure_stage();
     // Impose the new streaming profile on top of what the discs already have, so a shear
@@ -318,6 +322,7 @@ struct Simulation::Impl {
   bool stage_done(const Stage& st) {
     switch (st.kind) {
       case StageKind::shear:
+        if (observer_ended_stage) return true;
         if (st.strain) return cursor.stage_strain >= *st.strain * (1 - 1e-12);
         return st.steps && cursor.stage_step >= *st.steps;
       case StageKind::run:
@@ -818,6 +823,7 @@ struct Simulation::Impl {
     obs.on_observables(r);
     const Stage* st = stage();
     if (st && st->kind == StageKind::shear) obs.on_contact_forces(r, tally.forces);
+    if (st && st->until.critical_state && obs.stage_may_end(r)) observer_ended_stage = true;
     ++cursor.observables_written;
     cursor.last_record_step = cursor.step;
   }

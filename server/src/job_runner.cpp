@@ -54,6 +54,7 @@ class ForwardingObserver : public RunObserver {
   void on_contact_forces(const ObservableRecord& r, const std::vector<ContactForce>& f) override {
     recorder_.on_contact_forces(r, f);
   }
+  bool stage_may_end(const ObservableRecord& r) override { return recorder_.stage_may_end(r); }
 
   std::optional<std::int64_t> nonfinite_step() const { return nonfinite_step_; }
 
@@ -84,7 +85,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
   const std::string checkpoint = (fs::path(spec.job_dir) / "checkpoint.h5").string();
   // Shared with the HTTP threads (GET .../analysis while the job runs); RunAnalysis
   // serialises its calls itself.
-  auto live = std::make_shared<analysis::RunAnalysis>();
+  auto live = std::make_shared<analysis::RunAnalysis>(analysis::analysis_options_for(spec.scene));
   try {
     EngineOptions options;
     options.threads = threads;

@@ -190,6 +190,30 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
   return r;
 }
 
+namespace {
+
+/// Why a job of the sweep gives no critical-state quantities (yet): its state, failure or
+/// the detector's verdict. Empty when it does.
+std::string missing_reason(const std::string& state, const nlohmann::json& error,
+                           const nlohmann::json& summary) {
+  if (state == "deleted") return "the job was deleted";
+  if (state != "succeeded") {
+    std::string r = "the job is " + state;
+    if (error.is_object() && error.contains("message") && error["message"].is_string())
+      r += ": " + error["message"].get<std::string>();
+    return r;
+  }
+  if (!summary.is_object() || !summary.contains("critical_state") ||
+      !summary["critical_state"].is_object())
+    return "the job has no analysis (no shear records)";
+  const auto& cs = summary["critical_state"];
+  if (cs.value("reached", false)) return "";
+  return cs.contains("reason") && cs["reason"].is_string() ? cs["reason"].get<std::string>()
+                                                           : "no critical state";
+}
+
+}  // namespace
+
 nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
   nlohmann::json jobs = nlohmann::json::array();
   std::map<std::string, std::int64_t> counts;
@@ -198,6 +222,8 @@ nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
   std::map<std::string, nlohmann::json> value_of;
   std::map<std::string, std::map<std::string, std::vector<nlohmann::json>>> estimates;
   std::map<std::string, std::int64_t> done_of, reached_of;
+  // Every job that adds nothing to its row, with why: the table never drops a value silently.
+  std::map<std::string, nlohmann::json> missing_of;
   for (const auto& entry : sweep["jobs"]) {
     const std::string job_id = entry.value("job_id", "");
     auto job = jobs_.find(job_id);
@@ -209,18 +235,22 @@ nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
     if (!value_of.count(key)) {
       order.push_back(key);
       value_of[key] = entry["value"];
+      missing_of[key] = nlohmann::json::array();
     }
-    if (!job || state != "succeeded") continue;
-    nlohmann::json summary;
-    {
+    nlohmann::json summary, error;
+    if (job) {
       std::lock_guard lock(job->mutex);
       summary = job->summary;
+      error = job->error;
     }
-    ++done_of[key];
-    if (!summary.is_object()) continue;
-    if (summary.contains("critical_state") && summary["critical_state"].is_object() &&
-        summary["critical_state"].value("reached", false))
-      ++reached_of[key];
+    if (state == "succeeded") ++done_of[key];
+    const std::string why = missing_reason(state, error, summary);
+    if (!why.empty()) {
+      missing_of[key].push_back(
+          {{"job_id", job_id}, {"seed", entry["seed"]}, {"state", state}, {"reason", why}});
+      continue;
+    }
+    ++reached_of[key];
     if (!summary.contains("averages") || !summary["averages"].is_object()) continue;
     for (const auto& [name, est] : summary["averages"].items())
       if (est.is_object() && est.contains("mean") && est["mean"].is_number())
@@ -246,36 +276,56 @@ nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
   }
   nlohmann::json table = nlohmann::json::array();
   std::vector<double> fx, fy, fs;
+  bool partial = false;
   for (const auto& key : order) {
     nlohmann::json quantities = nlohmann::json::object();
     for (const auto& [name, list] : estimates[key]) quantities[name] = combine(list);
-    table.push_back({{"value", value_of[key]},
-                     {"runs_succeeded", done_of[key]},
-                     {"critical_state_reached", reached_of[key]},
-                     {"quantities", quantities}});
+    const bool complete = missing_of[key].empty();
+    partial = partial || !complete;
+    nlohmann::json row = {{"value", value_of[key]},
+                          {"runs_succeeded", done_of[key]},
+                          {"critical_state_reached", reached_of[key]},
+                          {"complete", complete},
+                          {"quantities", quantities},
+                          {"missing", missing_of[key]}};
+    if (quantities.empty()) {
+      // One line for a table cell: the first job's reason (all are in `missing`).
+      row["reason"] = missing_of[key].empty() ? "no quantities"
+                                              : missing_of[key][0]["reason"].get<std::string>();
+    }
+    table.push_back(std::move(row));
     if (quantities.contains("mu_star") && value_of[key].is_number()) {
       fx.push_back(value_of[key].get<double>());
       fy.push_back(quantities["mu_star"]["mean"].get<double>());
-      // A zero error bar would give an infinite weight; floor it.
-      fs.push_back(std::max(quantities["mu_star"]["error"].get<double>(), 1e-9));
+      // The table's error bars are 3 standard errors; the fit weighs by 1 / sigma^2. A
+      // zero bar would give an infinite weight: floor it.
+      fs.push_back(std::max(quantities["mu_star"]["error"].get<double>() / 3.0, 1e-9));
     }
   }
   nlohmann::json fit;
   if (sweep.value("fit", "none") == "saturating_exponential") {
+    const auto f = analysis::fit_saturating_exponential(fx, fy, fs);
     fit = {{"model", "saturating_exponential"},
            {"formula", "mu_star = A - B exp(-C x)"},
-           {"points", fx.size()}};
-    if (fx.size() < 3) {
-      fit["converged"] = false;
-      fit["message"] =
-          "needs mu_star for at least 3 values (has " + std::to_string(fx.size()) + ")";
-    } else {
-      const auto f = analysis::fit_saturating_exponential(fx, fy, fs);
-      fit["converged"] = f.converged;
-      fit["message"] = f.message;
-      fit["parameters"] = {{"A", {{"value", f.a}, {"error", f.a_error}}},
-                           {"B", {{"value", f.b}, {"error", f.b_error}}},
-                           {"C", {{"value", f.c}, {"error", f.c_error}}}};
+           {"bounds", "A > 0, 0 <= B <= A, C in c_range"},
+           {"points", fx.size()},
+           {"converged", f.converged},
+           {"message", f.message},
+           {"dof", f.dof}};
+    if (fx.size() < static_cast<std::size_t>(analysis::kSaturatingFitMinPoints)) {
+      fit["message"] = "needs mu_star for at least " +
+                       std::to_string(analysis::kSaturatingFitMinPoints) +
+                       " values with a critical state (has " + std::to_string(fx.size()) + ")";
+    }
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    if (f.c_max > 0) fit["c_range"] = {num(f.c_min), num(f.c_max)};
+    // A fit that did not converge has no parameters to draw or quote.
+    if (f.converged) {
+      fit["parameters"] = {{"A", {{"value", f.a}, {"error", num(f.a_error)}}},
+                           {"B", {{"value", f.b}, {"error", num(f.b_error)}}},
+                           {"C", {{"value", f.c}, {"error", num(f.c_error)}}}};
+      fit["chi2"] = num(f.chi2);
+      fit["reduced_chi2"] = num(f.reduced_chi2);
     }
   }
   return {{"id", sweep["id"]},
@@ -287,6 +337,7 @@ nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
           {"fit_model", sweep["fit"]},
           {"counts", counts},
           {"jobs", jobs},
+          {"partial", partial},
           {"table", table},
           {"fit", fit}};
 }

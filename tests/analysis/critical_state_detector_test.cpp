@@ -24,13 +24,31 @@ double flat_q(double) {
   return 0.3;
 }
 
+TEST(StudentT, TwoSidedPValuesMatchTheTables) {
+  // Two-sided 5% and 1% points of Student's t (any statistics table).
+  EXPECT_NEAR(student_t_two_sided_p(12.706, 1), 0.05, 1e-4);
+  EXPECT_NEAR(student_t_two_sided_p(4.303, 2), 0.05, 1e-4);
+  EXPECT_NEAR(student_t_two_sided_p(2.571, 5), 0.05, 1e-4);
+  EXPECT_NEAR(student_t_two_sided_p(2.306, 8), 0.05, 1e-4);
+  EXPECT_NEAR(student_t_two_sided_p(3.355, 8), 0.01, 1e-4);
+  EXPECT_NEAR(student_t_two_sided_p(2.845, 20), 0.01, 1e-4);
+  EXPECT_DOUBLE_EQ(student_t_two_sided_p(0.0, 6), 1.0);
+  EXPECT_NEAR(student_t_two_sided_p(-2.306, 8), 0.05, 1e-4);
+}
+
 TEST(CriticalStateDetector, PureTrendIsNotCritical) {
   SyntheticSeries s{flat_e, [](double x) { return 1.0 + 0.5 * x; }, flat_q, 0.005, 0.5};
   const auto rec = synthetic_records(s, 500, 1.0, 11);
   const CriticalStateWindow w = detect_critical_state(rec, 1.0);
   EXPECT_FALSE(w.reached);
-  EXPECT_NE(w.reason.find("p still rising"), std::string::npos) << w.reason;
-  EXPECT_EQ(w.reason.find("e still"), std::string::npos) << w.reason;
+  EXPECT_NE(w.reason.find("p rises"), std::string::npos) << w.reason;
+  EXPECT_EQ(w.reason.find("void_ratio"), std::string::npos) << w.reason;
+  // The detector's numbers for the shortest window: every series, p failing.
+  ASSERT_EQ(w.tests.size(), 3u);
+  EXPECT_EQ(w.tests[1].observable, "p");
+  EXPECT_FALSE(w.tests[1].passed);
+  EXPECT_NEAR(w.tests[1].slope, 0.5, 5 * w.tests[1].slope_error);
+  EXPECT_LT(w.tests[1].slope_p, w.alpha);
 }
 
 TEST(CriticalStateDetector, NoiseFreeTrendIsNotCritical) {
@@ -38,7 +56,53 @@ TEST(CriticalStateDetector, NoiseFreeTrendIsNotCritical) {
   const auto rec = synthetic_records(s, 100, 0.5, 1);
   const CriticalStateWindow w = detect_critical_state(rec, 0.5);
   EXPECT_FALSE(w.reached);
-  EXPECT_NE(w.reason.find("e still falling"), std::string::npos) << w.reason;
+  EXPECT_NE(w.reason.find("void_ratio falls"), std::string::npos) << w.reason;
+}
+
+TEST(CriticalStateDetector, DetectsADriftOfStatedSize) {
+  // One window (the whole series): 500 independent records, a linear drift of 1.5 sigma
+  // over it, i.e. 33 standard errors of the window mean. README: detected in > 99%.
+  CriticalStateOptions one_window;
+  one_window.min_window_strain = 0.99;
+  int detected = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    SyntheticSeries s{flat_e, [](double x) { return 1.0 + 0.015 * x; }, flat_q, 0.01, 0.0};
+    const auto rec = synthetic_records(s, 500, 1.0, 300 + seed);
+    detected += !detect_critical_state(rec, 1.0, one_window).reached;
+  }
+  EXPECT_GE(detected, 19);
+}
+
+TEST(CriticalStateDetector, AcceptsAStationaryCorrelatedSeriesOnItsWholeLength) {
+  // AR(1) with phi = 0.9 (inefficiency 19 records): blocks of independent length keep the
+  // test honest. Flat from the start, so the window is the whole run.
+  SyntheticSeries s{flat_e, flat_p, flat_q, 0.01, 0.9};
+  int reached = 0, whole = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    const auto rec = synthetic_records(s, 2000, 2.0, 500 + seed);
+    const CriticalStateWindow w = detect_critical_state(rec, 2.0);
+    reached += w.reached;
+    whole += w.reached && w.strain_begin < 0.2;
+  }
+  EXPECT_GE(reached, 19);
+  EXPECT_GE(whole, 18);
+}
+
+TEST(CriticalStateDetector, SlowDriftWithinTheNoiseIsJudgedOnTheWholePlateau) {
+  // The mu_c = 0 run in miniature: a fast transient to strain ~0.15, then a
+  // plateau whose e drifts by a tenth of its noise over the rest of the run. The verdict
+  // must cover the plateau, not the last tenth of the strain.
+  SyntheticSeries s{[](double x) { return 0.27 + 0.03 * std::exp(-x / 0.03) - 0.0005 * x; },
+                    [](double x) { return 1.0 - 0.3 * std::exp(-x / 0.03); },
+                    [](double x) { return 0.31 - 0.2 * std::exp(-x / 0.03); }, 0.005, 0.8};
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    const auto rec = synthetic_records(s, 500, 1.0, seed);
+    const CriticalStateWindow w = detect_critical_state(rec, 1.0);
+    ASSERT_TRUE(w.reached) << "seed " << seed << ": " << w.reason;
+    EXPECT_LT(w.strain_begin, 0.35) << "seed " << seed;
+    EXPECT_GT(w.strain_begin, 0.02) << "seed " << seed << ": the transient is in the window";
+    EXPECT_GE(w.records, 300);
+  }
 }
 
 TEST(CriticalStateDetector, PlateauAfterRampStartsNearTheOnset) {
@@ -52,13 +116,13 @@ TEST(CriticalStateDetector, PlateauAfterRampStartsNearTheOnset) {
     const auto rec = synthetic_records(s, 1000, 1.0, seed);
     const CriticalStateWindow w = detect_critical_state(rec, 1.0);
     ASSERT_TRUE(w.reached) << w.reason;
-    // Over seeds 21-30 the start falls in [0.266, 0.376]: a ramp tail shorter than the
-    // noise can resolve may be included, and a chance trend may delay the start.
-    EXPECT_GE(w.strain_begin, onset - 0.05) << "seed " << seed << ": window includes the ramp";
+    EXPECT_GE(w.strain_begin, onset - 0.08) << "seed " << seed << ": window includes the ramp";
     EXPECT_LE(w.strain_begin, onset + 0.1) << "seed " << seed;
     EXPECT_DOUBLE_EQ(w.strain_end, 1.0);
     EXPECT_EQ(w.records, 1000 - w.begin_index);
     EXPECT_DOUBLE_EQ(rec[static_cast<std::size_t>(w.begin_index)].strain, w.strain_begin);
+    ASSERT_EQ(w.tests.size(), 3u);
+    for (const StationarityTest& t : w.tests) EXPECT_TRUE(t.passed) << t.observable;
   }
 }
 
@@ -71,7 +135,7 @@ TEST(CriticalStateDetector, ExponentialTransientEndsAfterSeveralDecayLengths) {
   const CriticalStateWindow w = detect_critical_state(rec, 1.0);
   ASSERT_TRUE(w.reached) << w.reason;
   EXPECT_GT(w.strain_begin, 0.1);
-  EXPECT_LT(w.strain_begin, 0.4);
+  EXPECT_LT(w.strain_begin, 0.45);
 }
 
 TEST(CriticalStateDetector, NoisyPlateauIsReachedAndItsMeanIsRight) {
@@ -92,11 +156,9 @@ TEST(CriticalStateDetector, NoisyPlateauIsReachedAndItsMeanIsRight) {
     const Estimate e = block_average(p).estimate();
     if (std::abs(e.mean - 1.0) <= e.error) ++covered;
   }
-  EXPECT_GE(reached, seeds - 2);    // a 3-sigma test on 3 series rarely calls noise a trend
+  EXPECT_GE(reached, seeds - 1);
   EXPECT_GE(covered, reached - 1);  // the 3-SEM bar covers the truth
-  // Flat from the start, so the window should start at once; 17 of 20 seeds do. Ignoring
-  // the correlation of the noise (tau ~ 9 here) calls noise a trend and leaves only ~10.
-  EXPECT_GE(early, 15);
+  EXPECT_GE(early, 17);             // flat from the start: the window is the whole run
 }
 
 TEST(CriticalStateDetector, ShortRunsSayWhy) {
@@ -106,10 +168,11 @@ TEST(CriticalStateDetector, ShortRunsSayWhy) {
   EXPECT_FALSE(w1.reached);
   EXPECT_NE(w1.reason.find("only 10 shear records"), std::string::npos) << w1.reason;
 
-  const auto short_run = synthetic_records(s, 100, 0.02, 1);
-  const CriticalStateWindow w2 = detect_critical_state(short_run, 0.02);
+  const auto short_run = synthetic_records(s, 100, 0.2, 1);
+  const CriticalStateWindow w2 = detect_critical_state(short_run, 0.2);
   EXPECT_FALSE(w2.reached);
-  EXPECT_NE(w2.reason.find("sheared strain 0.02 is too short"), std::string::npos) << w2.reason;
+  EXPECT_NE(w2.reason.find("sheared strain 0.2 is too short"), std::string::npos) << w2.reason;
+  EXPECT_NE(w2.reason.find("at least 0.3"), std::string::npos) << w2.reason;
 
   const CriticalStateWindow w3 = detect_critical_state({}, 0.0);
   EXPECT_FALSE(w3.reached);

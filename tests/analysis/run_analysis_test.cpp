@@ -310,12 +310,53 @@ TEST(RunAnalysis, NotReachedSaysWhyAndUsesAllShear) {
   }
   const AnalysisSummary s = a.finish();
   EXPECT_FALSE(s.window.reached);
-  EXPECT_NE(s.window.reason.find("p still rising"), std::string::npos) << s.window.reason;
+  EXPECT_NE(s.window.reason.find("p rises"), std::string::npos) << s.window.reason;
   EXPECT_TRUE(s.averages.empty());
   EXPECT_EQ(s.normal_force.over, "all_shear");
   EXPECT_EQ(s.normal_force.samples, 1000);
   const nlohmann::json j = to_json(s);
   EXPECT_EQ(j["critical_state"]["reason"], s.window.reason);
+}
+
+TEST(RunAnalysis, AShearUntilTheCriticalStateSaysWhatEndedIt) {
+  Scene scene;
+  Stage shear;
+  shear.kind = StageKind::shear;
+  shear.strain = 0.5;
+  shear.until.critical_state = true;
+  scene.protocol = {shear};
+  const AnalysisOptions options = analysis_options_for(scene);
+  ASSERT_EQ(options.critical_state_strain_cap, 0.5);
+  EXPECT_FALSE(analysis_options_for(Scene{}).critical_state_strain_cap.has_value());
+
+  // p rises all along: the cap is sheared without a critical state.
+  SyntheticSeries rising{[](double) { return 0.2; }, [](double x) { return 1.0 + x; },
+                         [](double) { return 0.3; }, 0.002, 0.0};
+  RunAnalysis capped(options);
+  const auto records = synthetic_records(rising, 100, 0.5, 1);
+  for (std::size_t k = 0; k + 1 < records.size(); ++k) capped.add_record(records[k]);
+  EXPECT_EQ(capped.critical_state().ended_by, "") << "still shearing";
+  capped.add_record(records.back());
+  const CriticalStateWindow w = capped.critical_state();
+  EXPECT_FALSE(w.reached);
+  EXPECT_EQ(w.ended_by, "strain_cap");
+  EXPECT_EQ(w.reason.rfind("the strain cap 0.5 was sheared without a critical state; ", 0), 0u)
+      << w.reason;
+  const nlohmann::json j = to_json(capped.finish());
+  EXPECT_EQ(j["critical_state"]["until"]["ended_by"], "strain_cap");
+  EXPECT_EQ(j["critical_state"]["until"]["strain_cap"], 0.5);
+  ASSERT_EQ(j["critical_state"]["tests"].size(), 3u);
+  EXPECT_EQ(j["critical_state"]["tests"][1]["observable"], "p");
+  EXPECT_EQ(j["critical_state"]["tests"][1]["passed"], false);
+
+  // Flat: the detector ends it.
+  RunAnalysis flat(options);
+  SyntheticSeries steady{[](double) { return 0.2; }, [](double) { return 1.0; },
+                         [](double) { return 0.3; }, 0.002, 0.0};
+  for (const auto& r : synthetic_records(steady, 100, 0.4, 2)) flat.add_record(r);
+  EXPECT_TRUE(flat.critical_state().reached);
+  EXPECT_EQ(flat.critical_state().ended_by, "critical_state");
+  EXPECT_EQ(to_json(flat.finish())["critical_state"]["until"]["ended_by"], "critical_state");
 }
 
 TEST(RunAnalysis, MemoryIsBoundedByTheChunkCount) {

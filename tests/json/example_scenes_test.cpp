@@ -37,7 +37,8 @@ TEST(ExampleScenes, PaperWallsIsThePapersSetup) {
   EXPECT_EQ(scene.contact.rotation_threshold->mu_c, 0.5);
   ASSERT_EQ(scene.protocol.size(), 2u);
   EXPECT_EQ(scene.protocol[1].inertial_number, 1e-3);
-  EXPECT_EQ(scene.protocol[1].strain, 1.0);
+  EXPECT_EQ(scene.protocol[1].strain, 2.0);  // the cap: the shear ends at the critical state
+  EXPECT_TRUE(scene.protocol[1].until.critical_state);
   EXPECT_TRUE(scene.output.fields.contacts);
 }
 
@@ -49,7 +50,8 @@ TEST(ExampleScenes, QuickShearCompressesWithoutFriction) {
   EXPECT_FALSE(scene.protocol[0].contact->tangential.has_value());
   EXPECT_FALSE(scene.protocol[0].contact->rolling.has_value());
   EXPECT_TRUE(scene.contact.tangential.has_value());
-  EXPECT_EQ(scene.protocol[1].strain, 0.5);  // enough to reach the critical state
+  EXPECT_EQ(scene.protocol[1].strain, 1.5);  // the cap: the shear ends at the critical state
+  EXPECT_TRUE(scene.protocol[1].until.critical_state);
   EXPECT_EQ(scene.output.frames_every->value, 0.05);
   EXPECT_EQ(scene.output.observables_every->value, 0.005);
 }

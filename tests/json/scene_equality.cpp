@@ -21,7 +21,7 @@ auto fields(const ListedDisc& d) {
   return std::tie(d.position, d.radius, d.velocity, d.angular_velocity);
 }
 auto fields(const StopCriteria& u) {
-  return std::tie(u.kinetic_energy_per_disc, u.pressure_tolerance);
+  return std::tie(u.kinetic_energy_per_disc, u.pressure_tolerance, u.critical_state);
 }
 auto fields(const Interval& i) {
   return std::tie(i.unit, i.value);

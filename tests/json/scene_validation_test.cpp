@@ -570,6 +570,41 @@ TEST(Protocol, ShearRules) {
   EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/shear_rate", "must be > 0"));
 }
 
+TEST(Protocol, ShearUntilTheCriticalState) {
+  auto doc = walls_scene();
+  doc["protocol"][1]["until"] = {{"critical_state", true}};
+  const Scene scene = scene_of(doc);
+  EXPECT_TRUE(scene.protocol[1].until.critical_state);
+  EXPECT_TRUE(scene.protocol[1].strain.has_value());  // the cap
+  EXPECT_FALSE(scene.protocol[0].until.critical_state);
+
+  doc["protocol"][1]["until"] = {{"critical_state", false}};
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/until/critical_state",
+                        "must be true (end the stage at the critical state, strain is the cap)"));
+  doc["protocol"][1]["until"] = {{"critical_state", "yes"}};
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/until/critical_state", "got a string"));
+  doc["protocol"][1]["until"] = json::object();
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/until", "needs critical_state: true"));
+  doc["protocol"][1]["until"] = {{"critical_state", true}, {"kinetic_energy_per_disc", 1e-9}};
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/until/kinetic_energy_per_disc",
+                        "not allowed in a shear stage"));
+  doc["protocol"][1]["until"] = {{"critical_state", true}, {"critcal", 1}};
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/until/critcal", "unknown field"));
+  doc["protocol"][1]["until"] = true;
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/until", "expected an object"));
+
+  // The cap is a strain, not a step count.
+  doc["protocol"][1] = {
+      {"stage", "shear"}, {"shear_rate", 0.1}, {"steps", 5}, {"until", {{"critical_state", true}}}};
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/steps", "give strain, not steps"));
+
+  // Only a shear stage ends on the critical state.
+  doc = walls_scene();
+  doc["protocol"][0]["until"]["critical_state"] = true;
+  EXPECT_TRUE(
+      has_error(errors_of(doc), "/protocol/0/until/critical_state", "not allowed outside a shear"));
+}
+
 TEST(Protocol, InertialNumberNeedsAConfiningPressure) {
   auto doc = walls_scene();
   doc["boundary"] = {{"type", "lees_edwards"}, {"solid_fraction", 0.8}};

@@ -364,6 +364,68 @@ TEST_F(JobsApi, SweepRunsOneJobPerValueAndSeedAndFits) {
   expect_problem(client()->Get("/v1/sweeps/%2E%2E"), 404, "sweep-not-found");
 }
 
+TEST_F(JobsApi, SweepUntilTheCriticalStateKeepsEveryRow) {
+  // A real sweep whose shear ends at the critical state, over the strain cap: capped at
+  // 0.2 the run is too short for the detector's 0.3-strain window, so that row has no
+  // quantities but the job's id and reason; with caps 0.45 and 0.5 the detector ends the
+  // stage before the cap (this small, fast scene is steady from strain ~0.01). Fewer than
+  // 4 values with a critical state: the fit is not converged and has no parameters.
+  start();
+  json scene = load_scene();
+  scene["protocol"][1]["until"] = {{"critical_state", true}};
+  scene["output"].erase("checkpoint_every");
+  scene["output"]["frames_every"] = {{"strain", 0.2}};
+  json body = {{"scene", scene},
+               {"parameter", "/protocol/1/strain"},
+               {"values", {0.2, 0.45, 0.5}},
+               {"fit", "saturating_exponential"}};
+  auto r = post_json("/v1/sweeps", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const json sweep = json::parse(r->body);
+  EXPECT_TRUE(sweep["partial"].get<bool>()) << "nothing has run yet";
+  for (const auto& j : sweep["jobs"]) wait_for(j["job_id"], {"succeeded", "failed"});
+  const json done = get_json("/v1/sweeps/" + sweep["id"].get<std::string>());
+  EXPECT_EQ(done["state"], "succeeded");
+  EXPECT_TRUE(done["partial"].get<bool>());
+  ASSERT_EQ(done["table"].size(), 3u);
+  auto analysis_of = [&](std::size_t k) {
+    return get_json("/v1/jobs/" + done["jobs"][k]["job_id"].get<std::string>() + "/analysis");
+  };
+
+  const json& capped = done["table"][0];
+  const json capped_state = analysis_of(0)["critical_state"];
+  EXPECT_EQ(capped["value"], 0.2);
+  EXPECT_FALSE(capped["complete"].get<bool>());
+  EXPECT_TRUE(capped["quantities"].empty());
+  ASSERT_EQ(capped["missing"].size(), 1u);
+  EXPECT_EQ(capped["missing"][0]["job_id"], done["jobs"][0]["job_id"]);
+  EXPECT_EQ(capped["missing"][0]["state"], "succeeded");
+  EXPECT_EQ(capped["reason"], capped_state["reason"]);
+  EXPECT_EQ(capped_state["until"]["ended_by"], "strain_cap");
+  EXPECT_EQ(capped_state["reason"].get<std::string>().rfind(
+                "the strain cap 0.2 was sheared without a critical state; sheared strain 0.2 is "
+                "too short",
+                0),
+            0u)
+      << capped_state["reason"];
+
+  for (std::size_t k : {1u, 2u}) {
+    const json& row = done["table"][k];
+    const json state = analysis_of(k)["critical_state"];
+    EXPECT_EQ(state["until"]["ended_by"], "critical_state") << state.dump();
+    EXPECT_LT(state["sheared_strain"].get<double>(), body["values"][k].get<double>());
+    EXPECT_GE(state["strain_end"].get<double>() - state["strain_begin"].get<double>(), 0.3);
+    ASSERT_EQ(state["tests"].size(), 3u);
+    EXPECT_TRUE(row["complete"].get<bool>());
+    EXPECT_TRUE(row["quantities"].contains("mu_star"));
+    EXPECT_TRUE(row["missing"].empty());
+  }
+  EXPECT_FALSE(done["fit"]["converged"].get<bool>());
+  EXPECT_FALSE(done["fit"].contains("parameters"));
+  EXPECT_NE(done["fit"]["message"].get<std::string>().find("at least 4 values"), std::string::npos);
+}
+
 TEST_F(JobsApi, SweepWithSeedsCancels) {
   start();
   json body = {{"scene", long_scene()},

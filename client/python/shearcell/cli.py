@@ -398,6 +398,8 @@ def _print_sweep_table(doc: Mapping[str, Any]) -> None:
     from .plots import _fit_parameters, _row_value  # numpy-free helpers
 
     rows = doc.get("table") or []
+    if doc.get("partial"):
+        print("table: partial (values without a critical state are listed with their reason)")
     if rows:
         print(f"{'value':>10}  {'mu_star':>10}  {'± err':>8}  {'q_over_p':>10}  {'± err':>8}")
         for row in rows:
@@ -405,12 +407,21 @@ def _print_sweep_table(doc: Mapping[str, Any]) -> None:
             qp, qp_err = _row_value(row, "q_over_p")
             fmt = lambda v, w: f"{v:>{w}.4g}" if v is not None else " " * (w - 1) + "-"  # noqa: E731
             print(f"{fmt(row.get('value'), 10)}  {fmt(mu, 10)}  {fmt(mu_err, 8)}  {fmt(qp, 10)}  {fmt(qp_err, 8)}")
+            # Every job of the value that added nothing, with its id and why.
+            for m in row.get("missing") or []:
+                print(f"{'':>10}  missing: job {m.get('job_id')} (seed {m.get('seed')}, {m.get('state')}): "
+                      f"{m.get('reason')}")
     fit = doc.get("fit")
     params = _fit_parameters(fit) if isinstance(fit, Mapping) else None
     if params:
-        print(f"fit: mu* = {params['A']:.4g} - {params['B']:.4g} exp(-{params['C']:.4g} x)")
+        p = fit.get("parameters") or {}
+        err = lambda n: (p.get(n) or {}).get("error") if isinstance(p.get(n), Mapping) else None  # noqa: E731
+        pm = lambda n: f"{params[n]:.4g}" + (f"({err(n):.2g})" if err(n) is not None else "")  # noqa: E731
+        print(f"fit: mu* = {pm('A')} - {pm('B')} exp(-{pm('C')} x)"
+              + (f", reduced chi^2 = {fit['reduced_chi2']:.3g}" if fit.get("reduced_chi2") is not None else "")
+              + (f" ({fit['message']})" if fit.get("message") else ""))
     elif isinstance(fit, Mapping) and fit.get("message"):
-        print(f"fit: not available: {fit['message']}")
+        print(f"fit: not converged: {fit['message']}")
     elif fit:
         print("fit: " + json.dumps(fit))
 

@@ -19,6 +19,8 @@ __all__ = [
     "series_from_records",
     "plot_stress_ratio",
     "plot_sweep",
+    "sweep_figure",
+    "missing_rows",
     "plot_force_distributions",
     "plot_velocity_profile",
     "velocity_profile_from_trajectory",
@@ -136,8 +138,9 @@ def plot_stress_ratio(source: Union[Trajectory, Sequence[Mapping[str, Any]]], ou
 # --- sweeps -----------------------------------------------------------------------------
 
 def _fit_parameters(fit: Optional[Mapping[str, Any]]) -> Optional[Dict[str, float]]:
-    """A, B, C of μ* = A − B e^{−C x}, from the flat or nested shapes a fit object may take."""
-    if not fit:
+    """A, B, C of μ* = A − B e^{−C x}, from the flat or nested shapes a fit object may take;
+    None for a fit the service did not call converged (it must be neither drawn nor quoted)."""
+    if not fit or fit.get("converged") is False:
         return None
     params = fit.get("parameters", fit)
     out: Dict[str, float] = {}
@@ -166,32 +169,66 @@ def _row_value(row: Mapping[str, Any], name: str) -> Tuple[Optional[float], Opti
     return mean, err
 
 
+def missing_rows(table: Sequence[Mapping[str, Any]], quantity: str = "mu_star") -> List[Tuple[Any, str]]:
+    """(value, reason) of every row without ``quantity``: shown, never dropped silently."""
+    out = []
+    for row in table:
+        if _row_value(row, quantity)[0] is None:
+            missing = row.get("missing") or []
+            reason = row.get("reason") or (missing[0].get("reason") if missing else None) or "no value"
+            out.append((row.get("value"), str(reason)))
+    return out
+
+
+def _short(text: str, width: int = 70) -> str:
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
 def plot_sweep(table: Sequence[Mapping[str, Any]], out: PathLike, fit: Optional[Mapping[str, Any]] = None,
                parameter: Optional[str] = None, quantity: str = "mu_star") -> Path:
-    """μ* (or ``quantity``) against the swept value with error bars over seeds, and the fit."""
+    """μ* (or ``quantity``) against the swept value: see sweep_figure."""
+    return _save(sweep_figure(table, fit=fit, parameter=parameter, quantity=quantity), out)
+
+
+def sweep_figure(table: Sequence[Mapping[str, Any]], fit: Optional[Mapping[str, Any]] = None,
+                 parameter: Optional[str] = None, quantity: str = "mu_star") -> Any:
+    """The figure of plot_sweep: points with error bars over seeds, and the fit's curve only
+    when the service calls it converged (otherwise its reason in the legend, never a curve).
+    Values without a critical state are dotted vertical lines with their reason."""
     np = _np()
     points = [(float(r["value"]), *_row_value(r, quantity)) for r in table if _scalar(r.get("value")) is not None]
     points = [p for p in points if p[1] is not None]
-    if not points:
+    missing = missing_rows(table, quantity)
+    if not points and not missing:
         raise ValueError(f"the sweep table has no {quantity} values to plot")
-    x = np.array([p[0] for p in points])
-    y = np.array([p[1] for p in points])
-    err = np.array([p[2] if p[2] is not None else 0.0 for p in points])
     fig = _figure()
     ax = fig.add_subplot(1, 1, 1)
-    ax.errorbar(x, y, yerr=err, fmt="o", capsize=3, label=f"{quantity} (critical state)")
+    if points:
+        x = np.array([p[0] for p in points])
+        y = np.array([p[1] for p in points])
+        err = np.array([p[2] if p[2] is not None else 0.0 for p in points])
+        ax.errorbar(x, y, yerr=err, fmt="o", capsize=3, label=f"{quantity} (critical state)")
+    for k, (value, reason) in enumerate(missing):
+        v = _scalar(value)
+        if v is not None:
+            ax.axvline(v, color="0.6", linestyle=":", label=_short(f"{value}: {reason}") if k < 4 else None)
+    if len(missing) > 4:
+        ax.plot([], [], " ", label=f"… and {len(missing) - 4} more values without {quantity}")
     params = _fit_parameters(fit)
-    if params is not None:
+    if params is not None and points:
         xs = np.linspace(min(0.0, x.min()), x.max() * 1.05 if x.max() > 0 else 1.0, 200)
         ax.plot(xs, params["A"] - params["B"] * np.exp(-params["C"] * xs), "-",
                 label=f"fit {params['A']:.3g} − {params['B']:.3g}·exp(−{params['C']:.3g} x)")
+    elif isinstance(fit, Mapping) and fit:
+        ax.plot([], [], " ", label=_short("no fit: " + str(fit.get("message") or "not converged")))
     name = (parameter or "value").rsplit("/", 1)[-1]
     ax.set_xlabel("μ_c" if name == "mu_c" else name)
     ax.set_ylabel("μ*" if quantity == "mu_star" else quantity)
     ax.grid(alpha=0.3)
-    ax.legend()
-    ax.set_title(f"{'μ*' if quantity == 'mu_star' else quantity} against {name}")
-    return _save(fig, out)
+    ax.legend(fontsize="small")
+    title = f"{'μ*' if quantity == 'mu_star' else quantity} against {name}"
+    ax.set_title(title + (f" (partial: {len(missing)} of {len(table)} values missing)" if missing else ""))
+    return fig
 
 
 # --- analysis ---------------------------------------------------------------------------

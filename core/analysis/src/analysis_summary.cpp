@@ -36,18 +36,46 @@ nlohmann::json to_json(const Distribution& d) {
   return j;
 }
 
+nlohmann::json to_json(const StationarityTest& t) {
+  return {{"observable", t.observable},
+          {"sigma", number(t.sigma)},
+          {"inefficiency", number(t.inefficiency)},
+          {"reference_records", t.reference_records},
+          {"dof", t.dof},
+          {"slope", number(t.slope)},
+          {"slope_error", number(t.slope_error)},
+          {"slope_p", number(t.slope_p)},
+          {"half_difference", number(t.half_difference)},
+          {"half_difference_error", number(t.half_difference_error)},
+          {"half_p", number(t.half_p)},
+          {"first_half_slope", number(t.first_half_slope)},
+          {"first_half_slope_error", number(t.first_half_slope_error)},
+          {"first_half_slope_p", number(t.first_half_slope_p)},
+          {"passed", t.passed}};
+}
+
 }  // namespace
 
 nlohmann::json to_json(const AnalysisSummary& s) {
   nlohmann::json averages = nlohmann::json::object();
   for (const auto& [name, e] : s.averages) averages[name] = to_json(e);
-  nlohmann::json j = {{"critical_state",
-                       {{"reached", s.window.reached},
-                        {"strain_begin", number(s.window.strain_begin)},
-                        {"strain_end", number(s.window.strain_end)},
-                        {"records", s.window.records},
-                        {"sheared_strain", number(s.window.sheared_strain)},
-                        {"reason", s.window.reason}}},
+  nlohmann::json tests = nlohmann::json::array();
+  for (const StationarityTest& t : s.window.tests) tests.push_back(to_json(t));
+  nlohmann::json critical = {{"reached", s.window.reached},
+                             {"strain_begin", number(s.window.strain_begin)},
+                             {"strain_end", number(s.window.strain_end)},
+                             {"records", s.window.records},
+                             {"sheared_strain", number(s.window.sheared_strain)},
+                             {"reason", s.window.reason},
+                             {"alpha", number(s.window.alpha)},
+                             {"tests", tests}};
+  if (s.window.strain_cap) {
+    critical["until"] = {
+        {"strain_cap", number(*s.window.strain_cap)},
+        {"ended_by",
+         s.window.ended_by.empty() ? nlohmann::json() : nlohmann::json(s.window.ended_by)}};
+  }
+  nlohmann::json j = {{"critical_state", critical},
                       {"averages", averages},
                       {"distributions",
                        {{"normal_force", to_json(s.normal_force)},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <iomanip>
 #include <limits>
@@ -64,6 +65,7 @@ struct RunAnalysis::Impl {
 
   double sheared() const { return shear.empty() ? 0.0 : shear.back().strain - origin_strain; }
   void transient(AnalysisSummary& s, const CriticalStateWindow& w) const;
+  CriticalStateWindow window() const;
 
   AnalysisOptions options;
   mutable std::mutex mutex;
@@ -286,11 +288,43 @@ void judge_homogeneity(VelocityProfile& p, const AnalysisOptions& options) {
 
 }  // namespace
 
+AnalysisOptions analysis_options_for(const Scene& scene) {
+  AnalysisOptions o;
+  for (const Stage& st : scene.protocol) {
+    if (st.kind == StageKind::shear && st.until.critical_state && st.strain) {
+      o.critical_state_strain_cap = *st.strain;
+    }
+  }
+  return o;
+}
+
+CriticalStateWindow RunAnalysis::Impl::window() const {
+  CriticalStateWindow w = detect_critical_state(shear, sheared(), options.critical_state);
+  const auto& cap = options.critical_state_strain_cap;
+  if (!cap) return w;
+  w.strain_cap = *cap;
+  if (w.reached) {
+    w.ended_by = "critical_state";
+  } else if (w.sheared_strain >= *cap * (1 - 1e-9)) {
+    w.ended_by = "strain_cap";
+    char cap_text[32];
+    std::snprintf(cap_text, sizeof cap_text, "%.4g", *cap);
+    w.reason = std::string("the strain cap ") + cap_text +
+               " was sheared without a critical state; " + w.reason;
+  }
+  return w;
+}
+
+CriticalStateWindow RunAnalysis::critical_state() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->window();
+}
+
 AnalysisSummary RunAnalysis::finish() const {
   std::lock_guard lock(impl_->mutex);
   const Impl& m = *impl_;
   AnalysisSummary s;
-  s.window = detect_critical_state(m.shear, m.sheared(), m.options.critical_state);
+  s.window = m.window();
   const bool reached = s.window.reached;
   const double from = reached ? s.window.strain_begin : -std::numeric_limits<double>::infinity();
   const char* over = reached ? "critical_state" : "all_shear";

@@ -1,8 +1,8 @@
 #include "shearcell/analysis/saturating_fit.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <Eigen/Dense>
@@ -10,38 +10,65 @@
 namespace shearcell::analysis {
 namespace {
 
-using Params = Eigen::Vector3d;  // A, B, C
-
 struct Data {
   const std::vector<double>& x;
   const std::vector<double>& y;
   std::vector<double> w;  // 1 / sigma^2
 };
 
-double chi2_of(const Data& d, const Params& p) {
+/// The best A, B for a fixed C under A > 0, 0 <= B <= A, and its chi^2.
+struct LinearPart {
+  double a = 0, b = 0, chi2 = std::numeric_limits<double>::infinity();
+  bool b_at_bound = false;  ///< B = 0 or B = A
+};
+
+double chi2_of(const Data& d, double a, double b, double c) {
   double s = 0;
   for (std::size_t k = 0; k < d.x.size(); ++k) {
-    const double r = d.y[k] - (p[0] - p[1] * std::exp(-p[2] * d.x[k]));
+    const double r = d.y[k] - (a - b * std::exp(-c * d.x[k]));
     s += d.w[k] * r * r;
   }
   return s;
 }
 
-/// For fixed C the model is linear in A and B: solve those exactly. Scanning C on a log
-/// grid and keeping the best gives starting values that do not depend on the user's guess.
-bool linear_ab(const Data& d, double c, Params& p) {
-  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+LinearPart best_linear(const Data& d, double c) {
+  // Weighted sums for y = A - B e, e = exp(-c x).
+  double sw = 0, se = 0, see = 0, sy = 0, sey = 0;
   for (std::size_t k = 0; k < d.x.size(); ++k) {
-    const Eigen::Vector2d j(1.0, -std::exp(-c * d.x[k]));
-    h += d.w[k] * j * j.transpose();
-    g += d.w[k] * j * d.y[k];
+    const double e = std::exp(-c * d.x[k]);
+    sw += d.w[k];
+    se += d.w[k] * e;
+    see += d.w[k] * e * e;
+    sy += d.w[k] * d.y[k];
+    sey += d.w[k] * e * d.y[k];
   }
-  Eigen::FullPivLU<Eigen::Matrix2d> lu(h);
-  if (!lu.isInvertible()) return false;
-  const Eigen::Vector2d ab = lu.solve(g);
-  p = Params(ab[0], ab[1], c);
-  return std::isfinite(ab[0]) && std::isfinite(ab[1]);
+  LinearPart best;
+  auto consider = [&](double a, double b, bool at_bound) {
+    if (!(a > 0) || b < 0 || b > a || !std::isfinite(a) || !std::isfinite(b)) return;
+    const double chi2 = chi2_of(d, a, b, c);
+    if (chi2 < best.chi2) best = {a, b, chi2, at_bound};
+  };
+  // Unconstrained: [sw -se; -se see] [A; B] = [sy; -sey].
+  const double det = sw * see - se * se;
+  if (std::abs(det) > 1e-14 * sw * see) {
+    consider((sy * see - se * sey) / det, (sy * se - sw * sey) / det, false);
+  }
+  // The two faces of the bounds: B = 0 (a constant) and B = A (A (1 - e)).
+  consider(sy / sw, 0.0, true);
+  double sff = 0, sfy = 0;
+  for (std::size_t k = 0; k < d.x.size(); ++k) {
+    const double f = 1 - std::exp(-c * d.x[k]);
+    sff += d.w[k] * f * f;
+    sfy += d.w[k] * f * d.y[k];
+  }
+  if (sff > 0) consider(sfy / sff, sfy / sff, true);
+  return best;
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
 }
 
 }  // namespace
@@ -50,13 +77,16 @@ SaturatingFit fit_saturating_exponential(const std::vector<double>& x, const std
                                          const std::vector<double>& sigma) {
   SaturatingFit out;
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.a_error = out.b_error = out.c_error = out.reduced_chi2 = nan;
   const std::size_t n = x.size();
   if (y.size() != n || (!sigma.empty() && sigma.size() != n)) {
     out.message = "x, y and sigma must have the same length";
     return out;
   }
-  if (n < 3) {
-    out.message = "need at least 3 points to fit A - B exp(-C x), got " + std::to_string(n);
+  if (n < static_cast<std::size_t>(kSaturatingFitMinPoints)) {
+    out.message = "needs at least " + std::to_string(kSaturatingFitMinPoints) +
+                  " points to fit A - B exp(-C x) with a goodness of fit (3 parameters + 1), got " +
+                  std::to_string(n);
     return out;
   }
   for (std::size_t k = 0; k < n; ++k) {
@@ -86,114 +116,120 @@ SaturatingFit fit_saturating_exponential(const std::vector<double>& x, const std
   if (sigma_known) {
     for (std::size_t k = 0; k < n; ++k) d.w[k] = 1.0 / (sigma[k] * sigma[k]);
   }
-  const auto [xmin_it, xmax_it] = std::minmax_element(x.begin(), x.end());
-  const auto [ymin_it, ymax_it] = std::minmax_element(y.begin(), y.end());
-  const double xrange = *xmax_it - *xmin_it;
-  const double yscale = std::max(std::abs(*ymax_it), std::abs(*ymin_it));
+  std::vector<double> sorted = x;
+  std::sort(sorted.begin(), sorted.end());
+  const double xrange = sorted.back() - sorted.front();
+  double gap = std::numeric_limits<double>::infinity();
+  std::size_t distinct = 1;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double g = sorted[k] - sorted[k - 1];
+    if (g > 1e-12 * std::max(1.0, std::abs(sorted[k]))) {
+      gap = std::min(gap, g);
+      ++distinct;
+    }
+  }
   if (!(xrange > 0)) {
     out.message = "all x are equal: C is undetermined";
     return out;
   }
-  if (!(*ymax_it - *ymin_it > 1e-12 * std::max(yscale, 1e-300))) {
-    out.message = "y is flat: B and C are undetermined (A = " + std::to_string(y[0]) + ")";
-    out.a = y[0];
+  if (distinct < 3) {
+    out.message = "only " + std::to_string(distinct) + " distinct x: C is undetermined";
     return out;
   }
-
-  // Starting values: C on a log grid from 1e-2 to 1e3 decay lengths over the x range.
-  Params p = Params::Zero();
-  double best = std::numeric_limits<double>::infinity();
-  for (int k = 0; k <= 100; ++k) {
-    const double c = std::pow(10.0, -2.0 + 5.0 * k / 100.0) / xrange;
-    Params trial;
-    if (!linear_ab(d, c, trial)) continue;
-    const double chi2 = chi2_of(d, trial);
-    if (chi2 < best) {
-      best = chi2;
-      p = trial;
-    }
-  }
-  if (!std::isfinite(best)) {
-    out.message = "no starting values: the data do not constrain A and B";
-    return out;
-  }
-
-  // Levenberg-Marquardt with Marquardt's diagonal scaling.
-  auto normal_equations = [&](const Params& q, Eigen::Matrix3d& h, Eigen::Vector3d& g) {
-    h.setZero();
-    g.setZero();
-    for (std::size_t k = 0; k < n; ++k) {
-      const double e = std::exp(-q[2] * x[k]);
-      const Eigen::Vector3d j(1.0, -e, q[1] * x[k] * e);
-      const double r = y[k] - (q[0] - q[1] * e);
-      h += d.w[k] * j * j.transpose();
-      g += d.w[k] * j * r;
-    }
-  };
-  double chi2 = best, lambda = 1e-3;
-  bool converged = false;
-  Eigen::Matrix3d h;
-  Eigen::Vector3d g;
-  for (int iter = 0; iter < 500 && !converged; ++iter) {
-    normal_equations(p, h, g);
-    bool accepted = false;
-    while (lambda < 1e16) {
-      Eigen::Matrix3d a = h;
-      for (int i = 0; i < 3; ++i) a(i, i) += lambda * std::max(h(i, i), 1e-300);
-      const Eigen::Vector3d step = a.ldlt().solve(g);
-      const Params trial = p + step;
-      const double c2 =
-          trial.allFinite() ? chi2_of(d, trial) : std::numeric_limits<double>::infinity();
-      if (c2 <= chi2) {
-        const double drop = chi2 - c2;
-        const bool small_step =
-            step.cwiseAbs().maxCoeff() <= 1e-10 * (p.cwiseAbs().maxCoeff() + 1e-300);
-        p = trial;
-        lambda = std::max(lambda / 10, 1e-12);
-        accepted = true;
-        if (drop <= 1e-12 * chi2 + 1e-300 || small_step) converged = true;
-        chi2 = c2;
-        break;
-      }
-      lambda *= 10;
-    }
-    if (!accepted) {
-      // No step lowers chi^2 any more: a minimum to machine precision.
-      converged = true;
-    }
-  }
-  out.a = p[0];
-  out.b = p[1];
-  out.c = p[2];
-  out.chi2 = chi2;
+  out.c_min = 0.1 / xrange;
+  out.c_max = 20.0 / gap;
   out.dof = static_cast<int>(n) - 3;
-  if (!converged) {
-    out.message = "Levenberg-Marquardt did not converge in 500 iterations";
-    out.a_error = out.b_error = out.c_error = nan;
+
+  // chi^2(C) with A, B at their bounded optimum: log grid, then golden section around the
+  // best grid point.
+  const int grid = 200;
+  const double lmin = std::log(out.c_min), lmax = std::log(out.c_max);
+  auto at = [&](double lc) { return best_linear(d, std::exp(lc)).chi2; };
+  int best_k = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= grid; ++k) {
+    const double c2 = at(lmin + (lmax - lmin) * k / grid);
+    if (c2 < best) {
+      best = c2;
+      best_k = k;
+    }
+  }
+  if (best_k < 0) {
+    out.message = "no A > 0, 0 <= B <= A fits the data (are the values positive?)";
     return out;
   }
-  normal_equations(p, h, g);
+  double lo = lmin + (lmax - lmin) * std::max(best_k - 1, 0) / grid;
+  double hi = lmin + (lmax - lmin) * std::min(best_k + 1, grid) / grid;
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  double l1 = hi - phi * (hi - lo), l2 = lo + phi * (hi - lo);
+  double f1 = at(l1), f2 = at(l2);
+  for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
+    if (f1 < f2) {
+      hi = l2;
+      l2 = l1;
+      f2 = f1;
+      l1 = hi - phi * (hi - lo);
+      f1 = at(l1);
+    } else {
+      lo = l1;
+      l1 = l2;
+      f1 = f2;
+      l2 = lo + phi * (hi - lo);
+      f2 = at(l2);
+    }
+  }
+  double lc = 0.5 * (lo + hi);
+  if (at(lc) > best) lc = lmin + (lmax - lmin) * best_k / grid;
+  const double c = std::exp(lc);
+  const LinearPart lin = best_linear(d, c);
+  out.a = lin.a;
+  out.b = lin.b;
+  out.c = c;
+  out.chi2 = lin.chi2;
+  out.reduced_chi2 = out.chi2 / out.dof;
+
+  // On a bound the minimum is not a stationary point and the covariance means nothing.
+  if (lin.b_at_bound || lin.b <= 1e-9 * lin.a) {
+    out.message = lin.b <= 1e-9 * lin.a
+                      ? "B = 0: the data show no saturating rise"
+                      : "B = A: the fit passes through zero at x = 0, on the bound B <= A";
+    return out;
+  }
+  const double edge = 1e-3 * (lmax - lmin);
+  if (lc - lmin < edge) {
+    out.message = "C at its lower bound " + fmt(out.c_min) +
+                  ": the data are a straight line, B and C cannot be told apart";
+    return out;
+  }
+  if (lmax - lc < edge) {
+    out.message = "C at its upper bound " + fmt(out.c_max) +
+                  ": the decay is over before the second value, C is undetermined";
+    return out;
+  }
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double e = std::exp(-c * x[k]);
+    const Eigen::Vector3d j(1.0, -e, out.b * x[k] * e);
+    h += d.w[k] * j * j.transpose();
+  }
   Eigen::FullPivLU<Eigen::Matrix3d> lu(h);
-  if (!lu.isInvertible() || !(lu.rcond() > 1e-14)) {
-    out.message = "the data do not determine A, B and C separately (singular covariance)";
-    out.a_error = out.b_error = out.c_error = nan;
+  if (!lu.isInvertible() || !(lu.rcond() > 1e-12)) {
+    out.message = "singular covariance: the data do not determine A, B and C separately";
     return out;
   }
   Eigen::Matrix3d cov = lu.inverse();
-  if (!sigma_known) {
-    if (out.dof > 0) {
-      cov *= chi2 / out.dof;
-    } else {
-      cov.setConstant(nan);
-      out.message = "3 points and no sigma: the errors cannot be estimated";
-    }
-  }
-  out.converged = true;
+  if (!sigma_known) cov *= out.reduced_chi2;
   out.a_error = std::sqrt(cov(0, 0));
   out.b_error = std::sqrt(cov(1, 1));
   out.c_error = std::sqrt(cov(2, 2));
-  if (out.c < 0 && out.message.empty()) {
-    out.message = "C < 0: the data grow faster than a saturating exponential";
+  if (!std::isfinite(out.a_error + out.b_error + out.c_error)) {
+    out.message = "the covariance is not finite";
+    return out;
+  }
+  out.converged = true;
+  if (sigma_known && out.reduced_chi2 > 3) {
+    out.message = "reduced chi^2 = " + fmt(out.reduced_chi2) +
+                  ": the points scatter more than their error bars about the curve";
   }
   return out;
 }
@@ -209,6 +245,8 @@ nlohmann::json to_json(const SaturatingFit& f) {
           {"c_error", num(f.c_error)},
           {"chi2", num(f.chi2)},
           {"dof", f.dof},
+          {"reduced_chi2", num(f.reduced_chi2)},
+          {"c_range", {num(f.c_min), num(f.c_max)}},
           {"message", f.message}};
 }
 

@@ -137,10 +137,13 @@ struct Boundary {
 
 enum class StageKind { compress, shear, relax, run };
 
-/// Stop criteria of compress and relax; every one given must hold.
+/// Stop criteria of compress and relax (every one given must hold), or of shear.
 struct StopCriteria {
   std::optional<double> kinetic_energy_per_disc;
   std::optional<double> pressure_tolerance;  ///< relative |p - sigma_conf| / sigma_conf
+  /// shear: end once the run's observer declares the critical state (RunObserver::
+  /// stage_may_end); the stage's strain is then the cap.
+  bool critical_state = false;
 };
 
 struct Stage {

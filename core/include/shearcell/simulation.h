@@ -82,6 +82,9 @@ class RunObserver {
   virtual void on_checkpoint(const Snapshot&) {}
   /// Over the critical-state analysis: contact forces of output steps in shear stages.
   virtual void on_contact_forces(const ObservableRecord&, const std::vector<ContactForce>&) {}
+  /// Asked after each record of a shear stage with until.critical_state: true ends the
+  /// stage at that record. The engine knows no analysis; io::RunRecorder answers from it.
+  virtual bool stage_may_end(const ObservableRecord&) { return false; }
 };
 
 enum class RunStatus { succeeded, failed, cancelled };

@@ -173,6 +173,10 @@ void RunRecorder::on_contact_forces(const ObservableRecord& record,
   if (m.downstream) m.downstream->on_contact_forces(record, forces);
 }
 
+bool RunRecorder::stage_may_end(const ObservableRecord&) {
+  return impl_->analysis && impl_->analysis->critical_state().reached;
+}
+
 void RunRecorder::finish() {
   Impl& m = *impl_;
   if (!m.writer) return;

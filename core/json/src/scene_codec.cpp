@@ -470,10 +470,10 @@ class SceneReader {
       return false;
     };
     using enum StageKind;
-    if (used_by("until", {compress, relax})) {
-      if (const auto* until = r.field("until")) {
-        stage.until = read_until(*until, r.pointer("until"));
-      }
+    if (const auto* until =
+            used_by("until", {compress, relax, shear}) ? r.field("until") : nullptr) {
+      stage.until = kind == shear ? read_shear_until(*until, r.pointer("until"))
+                                  : read_until(*until, r.pointer("until"));
     }
     if (used_by("solid_fraction", {compress})) {
       stage.solid_fraction = r.number("solid_fraction", NumberRange::open(0, 1));
@@ -531,6 +531,9 @@ class SceneReader {
         }
         exactly_one("inertial_number", "shear_rate");
         exactly_one("strain", "steps");
+        if (r.has("until") && r.has("steps")) {
+          r.error("steps", "until.critical_state caps the stage by strain: give strain, not steps");
+        }
         if (r.has("inertial_number") && !boundary.confining_pressure) {
           r.error("inertial_number",
                   "needs boundary.confining_pressure (I = <d> shear_rate "
@@ -554,9 +557,31 @@ class SceneReader {
     return stage;
   }
 
+  /// A shear stage ends on the critical state, with its strain as the cap.
+  StopCriteria read_shear_until(const json& value, const std::string& pointer) {
+    ObjectReader r(value, pointer, errors_);
+    StopCriteria until;
+    if (!r.is_object()) return until;
+    const json* critical = r.field("critical_state");
+    if (!critical) {
+      r.error_here("a shear stage's until needs critical_state: true (or leave until out)");
+    } else if (!critical->is_boolean() || !critical->get<bool>()) {
+      r.error("critical_state",
+              "must be true (end the stage at the critical state, strain is the cap), got " +
+                  describe_value(*critical) + "; leave until out to shear the whole strain");
+    } else {
+      until.critical_state = true;
+    }
+    for (const char* other : {"kinetic_energy_per_disc", "pressure_tolerance"}) {
+      r.forbid(other, "in a shear stage (it ends on critical_state or its strain)");
+    }
+    return until;
+  }
+
   StopCriteria read_until(const json& value, const std::string& pointer) {
     ObjectReader r(value, pointer, errors_);
     StopCriteria until;
+    r.forbid("critical_state", "outside a shear stage");
     until.kinetic_energy_per_disc = r.number("kinetic_energy_per_disc", NumberRange::positive());
     until.pressure_tolerance = r.number("pressure_tolerance", NumberRange::positive());
     if (r.is_object() && !r.has("kinetic_energy_per_disc") && !r.has("pressure_tolerance")) {
@@ -802,6 +827,7 @@ json write_stage(const Stage& stage) {
     until["kinetic_energy_per_disc"] = *stage.until.kinetic_energy_per_disc;
   }
   if (stage.until.pressure_tolerance) until["pressure_tolerance"] = *stage.until.pressure_tolerance;
+  if (stage.until.critical_state) until["critical_state"] = true;
   if (!until.empty()) out["until"] = std::move(until);
   const auto optional = [&](const char* name, const auto& value) {
     if (value) out[name] = *value;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,23 @@
 
 namespace shearcell::analysis {
 
+/// One series' stationarity tests over a window (critical_state_detector.h).
+struct StationarityTest {
+  std::string observable;  ///< void_ratio, p or q_over_p
+  /// The noise, from the reference window (the shortest, at the end of the run).
+  double sigma = 0;         ///< standard deviation of one record about a line
+  double inefficiency = 1;  ///< records per independent record (block averaging)
+  std::int64_t reference_records = 0;
+  int dof = 0;  ///< of the t tests: independent records of the reference - 2
+  /// Slope against strain over the window, its standard error and two-sided p-value.
+  double slope = 0, slope_error = 0, slope_p = 1;
+  /// Mean of the second half of the window minus that of the first, error and p-value.
+  double half_difference = 0, half_difference_error = 0, half_p = 1;
+  /// Slope over the first half of the window (a window centred on a peak has none overall).
+  double first_half_slope = 0, first_half_slope_error = 0, first_half_slope_p = 1;
+  bool passed = false;  ///< all p-values >= alpha (NaN p: too few independent records)
+};
+
 struct CriticalStateWindow {
   bool reached = false;
   double strain_begin = 0, strain_end = 0;
@@ -20,6 +38,14 @@ struct CriticalStateWindow {
   std::string reason;            ///< why it was (not) reached, for users
   std::int64_t begin_index = 0;  ///< first record of the window among the shear records
   double sheared_strain = 0;     ///< strain sheared so far (the detector's input)
+  double alpha = 0;              ///< level of each test
+  /// With until.critical_state: "critical_state" (the detector ended the shear),
+  /// "strain_cap" (the cap was sheared without one) or "" (still shearing, or not asked).
+  std::string ended_by;
+  std::optional<double> strain_cap;
+  /// The tests of the window when reached, else of the shortest window tried (empty when
+  /// the run is too short for any window).
+  std::vector<StationarityTest> tests;
 };
 
 /// P(f/<f>) with P ~ x^alpha below the mean and exp(beta (1 - x)) above.

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,7 +50,14 @@ struct AnalysisOptions {
   /// transient hardness: q/p is fitted from the start of shear up to the first record
   /// reaching q0 + fraction (peak - q0); 1 = up to the peak (the paper's "before the peak").
   double hardness_rise_fraction = 1.0;
+  /// The shear ends at the critical state (a shear stage's until.critical_state) with this
+  /// strain as the cap; the summary then says which ended it. Unset: the strain alone.
+  std::optional<double> critical_state_strain_cap;
 };
+
+/// The options a run of this scene is analysed with: the defaults, and the strain cap of
+/// a shear stage that ends on the critical state.
+AnalysisOptions analysis_options_for(const Scene& scene);
 
 /// Names of the critical-state averages, in the order they are reported.
 const std::vector<std::string>& averaged_observables();
@@ -90,6 +98,9 @@ class RunAnalysis {
   /// (0 when there was none).
   double sheared_strain() const;
   AnalysisSummary finish() const;
+  /// Only the critical-state window of finish(): what a stage ending on it asks after each
+  /// record.
+  CriticalStateWindow critical_state() const;
 
   /// What add_contact_forces() accumulated so far, for a checkpoint.
   ContactForceState contact_force_state() const;
