@@ -14,7 +14,7 @@ namespace {
 Scene lattice_shear(bool until_critical_state) {
   std::vector<ListedDisc> discs;
   for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j) discs.push_back({{1.0 + 2.0 * i, 1.0 + 2.0 * j}, 0.9});
+    for (int j = 0; j < 2; ++j) discs.push_back({{1.0 + 2.0 * i, 1.0 + 2.0 * j}, 0.5});
   Scene s = testing::listed_scene(discs, {4.0, 4.0}, testing::hertz(1e3, 5), 1e-3, 1, false);
   s.boundary.type = BoundaryType::lees_edwards;
   Stage shear;
@@ -48,7 +48,9 @@ struct EndAfter : RunObserver {
 
 TEST(StageEnd, ShearEndsAtTheRecordTheObserverAccepts) {
   Simulation sim(lattice_shear(true));
-  ASSERT_FALSE(sim.setup_failure());
+  ASSERT_FALSE(sim.setup_failure())
+      << sim.setup_failure()->kind << ": " << sim.setup_failure()->message << " "
+      << sim.setup_failure()->hint;
   EndAfter obs(10);
   const RunResult r = testing::run_to_end(sim, obs);
   ASSERT_EQ(r.status, RunStatus::succeeded);
