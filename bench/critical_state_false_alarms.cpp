@@ -15,7 +15,8 @@
 // Real (--records): FILE holds one shear record per line, "strain void_ratio p q_over_p".
 // From --from on (a strain where the run is judged stationary) the series is cut into
 // consecutive windows of 0.3, 0.5 and 1.0 strain, and each is tested alone: the fraction
-// rejected is the false-alarm rate on that run, if it is stationary there.
+// rejected is the false-alarm rate on that run, if it is stationary there. It also prints
+// where a shear stage with until.critical_state would have ended on this run.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +24,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -137,6 +139,19 @@ int real(const char* path, double from) {
         "(p %.2g), halves %+.3g +- %.2g (p %.2g)\n",
         t.observable.c_str(), t.sigma, t.inefficiency, static_cast<long long>(t.reference_records),
         t.slope, t.slope_error, t.slope_p, t.half_difference, t.half_difference_error, t.half_p);
+  }
+  // What a stage with until.critical_state would have done: the first record at which
+  // the detector, given the records so far, accepts a window.
+  for (std::size_t k = 1; k <= all.size(); ++k) {
+    const std::span<const ObservableRecord> so_far(all.data(), k);
+    const auto w = detect_critical_state(so_far, all[k - 1].strain - all.front().strain);
+    if (w.reached) {
+      std::printf(
+          "with until.critical_state the shear would end at strain %.3g (window %.3g-%.3g)\n",
+          all[k - 1].strain, w.strain_begin, w.strain_end);
+      break;
+    }
+    if (k == all.size()) std::printf("with until.critical_state the shear would reach its cap\n");
   }
   std::printf("windows from strain %.3g on, each tested alone:\n", from);
   for (double width : {0.3, 0.5, 1.0}) {

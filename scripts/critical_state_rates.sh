@@ -5,7 +5,10 @@
 # stopping at the critical state, for each mu_c in MUC, its shear records tested whole and
 # window by window from strain FROM on.
 #
-#   BUILD_DIR=build TRIALS=500 STRAIN=2 MUC="0.5 0" FROM=0.5 scripts/critical_state_rates.sh
+#   BUILD_DIR=build TRIALS=500 STRAIN=2 MUC="0.5 0" FROM=0.5 KEEP=dir scripts/critical_state_rates.sh
+#
+# KEEP: a folder to keep the records of each run in (records-muc<mu_c>.txt), for
+# `critical_state_false_alarms --records FILE` later.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
@@ -47,4 +50,5 @@ with Trajectory(sys.argv[1]) as t:
             print(" ".join(repr(float(c[k])) for c in cols))
 PY
   "$BUILD_DIR/bin/critical_state_false_alarms" --records "$WORK/records.txt" --from "$FROM"
+  if [ -n "${KEEP:-}" ]; then mkdir -p "$KEEP" && cp "$WORK/records.txt" "$KEEP/records-muc$muc.txt"; fi
 done
