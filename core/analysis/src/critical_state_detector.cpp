@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "shearcell/analysis/block_average.h"
-
 namespace shearcell::analysis {
 
 double student_t_two_sided_p(double t, int dof) {
@@ -74,9 +72,9 @@ double p_value(double value, double error, double scale, int dof) {
 
 /// Statistical inefficiency tau = 1 + 2 sum_t rho(t) of a zero-mean series, the sum cut at
 /// the first lag M >= 5 tau(M) (Sokal's automatic window), raised by its own standard
-/// error. Why not the blocking estimate
-/// used for the error bars: on a few hundred records its plateau rests on ~8 blocks, and
-/// its tau scatters by +-50% (3 to 14 for a true 9), which the t test would read as trends.
+/// error. Why not the blocking estimate used for the error bars: on a few hundred records
+/// its plateau rests on ~8 blocks, and its tau scatters by +-50% (3 to 14 for a true 9),
+/// which the t test would read as trends.
 double integrated_inefficiency(std::span<const double> r) {
   const std::size_t n = r.size();
   double c0 = 0;
@@ -98,11 +96,11 @@ double integrated_inefficiency(std::span<const double> r) {
   return std::max(tau, 1.0) * (1.0 + relative_error);
 }
 
-/// The noise of one series, measured once over the reference window (the shortest, at the
-/// end of the run): its scatter about a straight line and the statistical inefficiency of
-/// that scatter. Why once and not per candidate: a line fitted across a
-/// transient leaves residuals that read as large, correlated noise, and would hide the very
-/// transient the tests look for.
+/// The noise of one series, measured once over the reference window (the last half of the
+/// run, at least min_window_strain): its scatter about a straight line and the statistical
+/// inefficiency of that scatter. Why once and not per candidate: a line fitted across a
+/// transient leaves residuals that read as large, correlated noise, and would hide the
+/// very transient the tests look for.
 struct Noise {
   double sigma = 0;         ///< standard deviation of one record about the line
   double inefficiency = 1;  ///< records per independent record
