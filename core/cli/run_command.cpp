@@ -118,6 +118,14 @@ int run_command(const std::vector<std::string>& args) {
                  f->message.c_str(), f->hint.empty() ? "" : "; ", f->hint.c_str());
     return f->kind == "invalid_scene" ? exit_usage : exit_run_failed;
   }
+  {
+    const RunInfo& info = sim->info();
+    std::fprintf(stderr,
+                 "shearcell: dt %.4g (dt/t_c %.3g); shortest mode %s, half period %.4g "
+                 "(dt/period %.3g)\n",
+                 info.dt, info.dt_over_t_c, info.time_step_mode.c_str(), info.time_step_period,
+                 info.time_step_period > 0 ? info.dt / info.time_step_period : 0.0);
+  }
 
   CancelToken cancel;
   ProgressBar bar(stderr, tty);
@@ -160,6 +168,11 @@ int run_command(const std::vector<std::string>& args) {
       json::to_json(monitor.last_record() ? *monitor.last_record() : sim->measure());
   summary["analysis"] = analysis::to_json(analysis.finish());
   if (result.failure) summary["failure"] = json::to_json(*result.failure);
+  summary["diagnostics"] = json::to_json(result.diagnostics);
+  summary["warnings"] = json::warnings_json(result.diagnostics);
+  for (const auto& w : result.diagnostics.warnings)
+    std::fprintf(stderr, "shearcell: warning (%s): %s; change %s\n", w.code.c_str(),
+                 w.message.c_str(), w.parameter.c_str());
   const std::string resume_cmd =
       "shearcell run " + shell_quoted(file.path()) + " --resume " + shell_quoted(*out) +
       (cl.value("--checkpoint") ? " --checkpoint " + shell_quoted(checkpoint) : "");

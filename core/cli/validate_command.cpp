@@ -38,6 +38,8 @@ int validate_command(const std::vector<std::string>& args) {
     std::printf("%s: valid scene '%s'\n", file.path().c_str(), file.scene().name.c_str());
     std::printf("  t_c:          %.6g\n", info.t_c);
     std::printf("  dt:           %.6g (dt/t_c = %.4g)\n", info.dt, info.dt_over_t_c);
+    std::printf("  shortest mode: %s (half period %.6g)\n", info.time_step_mode.c_str(),
+                info.time_step_period);
     std::printf("  contact laws: %s\n", info.contact_laws.c_str());
     std::printf("  discs:        %lld (%lld free)\n", static_cast<long long>(info.disc_count),
                 static_cast<long long>(info.free_disc_count));

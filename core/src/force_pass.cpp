@@ -47,6 +47,7 @@ struct PairOutcome {
   double nx = 0, ny = 0;
   double r_ij = 0;
   double overlap_ratio = 0;  ///< h / R_ij
+  double dissipated = 0;     ///< energy the contact took out of the motion over dt
   bool sliding = false;
 };
 
@@ -70,11 +71,15 @@ struct PairKernel {
     const double r_sum = d.radius[i] + d.radius[j];
     const double dist2 = dx * dx + dy * dy;
     if (dist2 >= r_sum * r_sum) {
+      // A spring that ends with the contact takes its energy with it.
+      const double r_ij = d.radius[i] * d.radius[j] / r_sum;
       if constexpr (Tangential::enabled) {
+        out.dissipated += params.tangential.energy(springs.xi_t[k], r_ij);
         springs.xi_t[k] = 0;
         springs.sliding[k] = 0;
       }
       if constexpr (Rolling::enabled) {
+        out.dissipated += params.rolling.energy(springs.xi_r[k], r_ij);
         springs.xi_r[k] = 0;
         springs.rolling_sliding[k] = 0;
       }
@@ -93,18 +98,23 @@ struct PairKernel {
     out.touching = true;
     out.f_n = normal.magnitude(h, r_ij, m_ij, v_n);
     out.overlap_ratio = h / r_ij;
+    out.dissipated = laws::normal_dissipation(normal, out.f_n, h, r_ij, m_ij, v_n, dt);
     if constexpr (Tangential::enabled) {
       bool slid = false;
-      out.f_t = params.tangential.force(springs.xi_t[k], v_t, r_ij, m_ij, out.f_n, dt, slid);
+      double lost = 0;
+      out.f_t = params.tangential.force(springs.xi_t[k], v_t, r_ij, m_ij, out.f_n, dt, slid, lost);
       springs.sliding[k] = slid;
       out.sliding = slid;
+      out.dissipated += lost;
     }
     if constexpr (Rolling::enabled) {
       bool rolled = false;
+      double lost = 0;
       const double v_r = r_ij * (d.omega[i] - d.omega[j]);
       const double f_r =
-          params.rolling.force(springs.xi_r[k], v_r, r_ij, m_ij, out.f_n, dt, rolled);
+          params.rolling.force(springs.xi_r[k], v_r, r_ij, m_ij, out.f_n, dt, rolled, lost);
       springs.rolling_sliding[k] = rolled;
+      out.dissipated += lost;
       out.tau_roll = r_ij * f_r;  // tau_i = R_ij (n x f_r)_z, tau_j = -tau_i
     }
     out.fx = out.f_n * nx + out.f_t * tx;
@@ -187,6 +197,7 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   std::int32_t current_first = list.size() ? list.first_[0] : 0;
   for (std::size_t k = 0; k < list.size(); ++k) {
     const PairOutcome o = kernel(k);
+    tally.dissipated += o.dissipated;
     if (!o.touching) continue;
     const auto i = static_cast<std::size_t>(list.first_[k]);
     const auto j = static_cast<std::size_t>(list.second_[k]);
@@ -213,6 +224,8 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
       virial.add(o);
     }
     if constexpr (Mode == PassMode::record) {
+      tally.overlap_sum += o.overlap_ratio;
+      tally.large_overlaps += o.overlap_ratio > diagnostic_limits::large_overlap;
       ++tally.contacts_of[i];
       ++tally.contacts_of[j];
       if (d.kind[i] == DiscKind::free && d.kind[j] == DiscKind::free) {
@@ -247,11 +260,14 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   const int parts = team.size();
   std::vector<double> ratio(static_cast<std::size_t>(parts), 0.0);
   std::vector<std::size_t> worst(static_cast<std::size_t>(parts), pairs);
+  std::vector<double> dissipated(static_cast<std::size_t>(parts), 0.0);
   team.run([&](int t) {
     const auto [begin, end] = slice(pairs, t, parts);
     auto& r = ratio[static_cast<std::size_t>(t)];
+    auto& lost = dissipated[static_cast<std::size_t>(t)];
     for (std::size_t k = begin; k < end; ++k) {
       const PairOutcome o = kernel(k);
+      lost += o.dissipated;
       outcome[k] = {o.touching, o.fx, o.fy, o.torque_i, o.torque_j, o.f_n,
                     o.dx,       o.dy, o.nx, o.ny,       o.r_ij,     o.tau_roll};
       if (o.touching && o.overlap_ratio > r) {
@@ -308,6 +324,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
       for (std::size_t c = 0; c < 4; ++c) total[c] += part[4 * i + c];
     std::copy(total, total + 4, &tally.virial[0][0]);
   }
+  for (double lost : dissipated) tally.dissipated += lost;
   for (std::size_t t = 0; t < ratio.size(); ++t)
     if (ratio[t] > tally.max_overlap_ratio) {
       tally.max_overlap_ratio = ratio[t];
@@ -355,6 +372,27 @@ ForcePassFn pick_tangential(const LawParameters& p, PassMode mode) {
 }
 
 }  // namespace
+
+double contact_elastic_energy(const DiscState& d, const NeighborList& list,
+                              const CellGeometry& geom, const LawParameters& laws) {
+  double energy = 0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const auto i = static_cast<std::size_t>(list.first_[k]);
+    const auto j = static_cast<std::size_t>(list.second_[k]);
+    double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j], dvx = 0;
+    geom.nearest_image(dx, dy, dvx);
+    const double r_sum = d.radius[i] + d.radius[j];
+    const double dist2 = dx * dx + dy * dy;
+    if (dist2 >= r_sum * r_sum) continue;
+    const double h = r_sum - std::sqrt(dist2);
+    const double r_ij = d.radius[i] * d.radius[j] / r_sum;
+    energy += laws.normal_model == NormalModel::hertz ? laws.hertz.energy(h, r_ij)
+                                                      : laws.linear.energy(h, r_ij);
+    if (laws.has_tangential) energy += laws.tangential.energy(list.springs.xi_t[k], r_ij);
+    if (laws.has_rolling) energy += laws.rolling.energy(list.springs.xi_r[k], r_ij);
+  }
+  return energy;
+}
 
 ForcePassFn select_force_pass(const LawParameters& laws, PassMode mode) {
   return laws.normal_model == NormalModel::hertz ? pick_tangential<laws::HertzNormal>(laws, mode)

@@ -11,6 +11,7 @@
 #include "contact_laws.h"
 #include "neighbor_list.h"
 #include "shearcell/disc_state.h"
+#include "shearcell/run_diagnostics.h"
 #include "shearcell/scene.h"
 #include "shearcell/snapshot.h"
 #include "worker_team.h"
@@ -47,8 +48,11 @@ struct PassTally {
   double virial[2][2] = {{0, 0}, {0, 0}};  ///< sum f_alpha d_beta, f on i, d = r_i - r_j
   double max_overlap_ratio = 0;            ///< max h / R_ij
   std::int32_t worst_i = -1, worst_j = -1;
+  double dissipated = 0;  ///< energy the contacts took out of the motion in this step
   // record mode only
   double fabric[2][2] = {{0, 0}, {0, 0}};  ///< sum n n over free-free contacts
+  double overlap_sum = 0;                  ///< sum of h / R_ij over the contacts
+  std::int64_t large_overlaps = 0;         ///< contacts with h / R_ij > large_overlap
   std::int64_t free_free = 0, free_wall = 0, sliding = 0;
   std::vector<std::int32_t> contacts_of;  ///< contacts per disc
   std::vector<ContactForce> forces;
@@ -79,5 +83,9 @@ using ForcePassFn = void (*)(DiscState&, NeighborList&, const CellGeometry&, con
 
 /// The instantiation for these laws and this mode.
 ForcePassFn select_force_pass(const LawParameters& laws, PassMode mode);
+
+/// Energy stored in the contacts of the listed pairs: normal overlaps and springs.
+double contact_elastic_energy(const DiscState& d, const NeighborList& list,
+                              const CellGeometry& geom, const LawParameters& laws);
 
 }  // namespace shearcell

@@ -184,6 +184,11 @@ ObservableRecord measure_observables(const DiscState& d, const CellState& cell,
   r.mean_abs_omega = spin_sum / nf;
   r.blocked_fraction = double(blocked) / nf;
   const auto contacts = tally.free_free + tally.free_wall;
+  r.max_overlap = tally.max_overlap_ratio;
+  if (contacts > 0) {
+    r.mean_overlap = tally.overlap_sum / double(contacts);
+    r.large_overlap_fraction = double(tally.large_overlaps) / double(contacts);
+  }
   r.sliding_fraction =
       ctx.has_tangential && contacts > 0 ? double(tally.sliding) / double(contacts) : 0.0;
   if (ctx.confining_pressure > 0) {

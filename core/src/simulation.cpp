@@ -19,6 +19,7 @@
 #include "neighbor_list.h"
 #include "packing_generator.h"
 #include "random_stream.h"
+#include "run_diagnostics.h"
 #include "time_step.h"
 
 namespace shearcell {
@@ -79,6 +80,13 @@ struct Simulation::Impl {
   double max_disp2 = 0, box_motion = 0;
 
   PassTally tally;
+  // diagnostics (not state: a resumed run balances from where it resumed)
+  DiagnosticsTracker diag;
+  double characteristic_overlap_ratio = 0;
+  double previous_boundary_load[2] = {0, 0};  ///< wall force or LE shear stress sum
+  bool have_boundary_load = false;
+  double step_box_work = 0;
+
   Clock::time_point started;
   WorkerTeam* team = nullptr;  ///< set while run() is on its way
 
@@ -183,8 +191,8 @@ struct Simulation::Impl {
       setup_failure = Failure{"invalid_scene", "the scene has no discs", std::nullopt, std::nullopt,
                               "give particles.count or particles.discs"};
     if (setup_failure || !check_cell()) return;
+    const TimeStepChoice ts = choose_time_step(scene, d);
     if (fresh_start) {
-      const TimeStepChoice ts = choose_time_step(scene, d);
       if (ts.failure) {
         setup_failure = ts.failure;
         return;
@@ -198,6 +206,14 @@ struct Simulation::Impl {
     info.t_c = t_c;
     info.dt = dt;
     info.dt_over_t_c = t_c > 0 ? dt / t_c : 0;
+    // A resumed run keeps its stored t_c; the spring periods depend on the radii only.
+    ModePeriods periods = ts.periods;
+    periods.normal = t_c;
+    info.t_tangential = periods.tangential;
+    info.t_rolling = periods.rolling;
+    info.time_step_period = periods.shortest();
+    info.time_step_mode = periods.shortest_mode();
+    characteristic_overlap_ratio = ts.characteristic_overlap_ratio;
     info.disc_count = static_cast<std::int64_t>(d.size());
     info.free_disc_count = n_free;
     info.contact_laws = describe_laws();
@@ -464,6 +480,8 @@ struct Simulation::Impl {
 
   void scale_box(double new_lx, double new_ly) {
     const double sx = new_lx / cell.lx, sy = new_ly / cell.ly;
+    // Scaling every distance by s changes the contact energy by -sum f . (s - 1) d.
+    step_box_work -= tally.virial[0][0] * (sx - 1) + tally.virial[1][1] * (sy - 1);
     for (std::size_t i = 0; i < d.size(); ++i) {
       d.x[i] *= sx;
       d.y[i] *= sy;
@@ -588,6 +606,90 @@ struct Simulation::Impl {
     cell.stress_yy = (tally.virial[1][1] + kyy) / v;
   }
 
+  // ---------------------------------------------------------------- diagnostics
+  bool lees_edwards_shear() const {
+    return scene.boundary.type == BoundaryType::lees_edwards && cell.shear_rate != 0;
+  }
+
+  double rotational_energy() const {
+    double e = 0;
+    for (std::size_t i = 0; i < d.size(); ++i)
+      if (d.kind[i] == DiscKind::free) e += 0.5 * d.inertia[i] * d.omega[i] * d.omega[i];
+    return e;
+  }
+
+  /// Kinetic energy (about the streaming profile for Lees-Edwards, whose wrap changes the
+  /// lab-frame velocity) and the energy stored in the contacts.
+  HeldEnergy held_energy() const {
+    HeldEnergy e;
+    const bool le = scene.boundary.type == BoundaryType::lees_edwards;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (d.kind[i] != DiscKind::free) continue;
+      const double ux = d.vx[i] - (le ? streaming_velocity(cell, scene.boundary.type, d.y[i]) : 0);
+      e.kinetic += 0.5 * d.mass[i] * (ux * ux + d.vy[i] * d.vy[i]);
+    }
+    e.kinetic += rotational_energy();
+    e.elastic = contact_elastic_energy(d, list, geometry(), laws);
+    return e;
+  }
+
+  /// Work the boundaries did on the grains in the step just taken (trapezoidal in the load):
+  /// the top wall through its contacts; the Lees-Edwards images through the shear stress,
+  /// -gamma_dot (sum f_x d_y + sum m u_x u_y) dt; the barostat through the box scaling.
+  double boundary_work_of_step() {
+    double load[2] = {0, 0}, work = step_box_work;
+    if (walls()) {
+      load[0] = cell.wall_fx;
+      load[1] = cell.wall_fy;
+    } else if (lees_edwards_shear()) {
+      double kinetic_xy = 0;
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        if (d.kind[i] != DiscKind::free) continue;
+        kinetic_xy +=
+            d.mass[i] * (d.vx[i] - streaming_velocity(cell, scene.boundary.type, d.y[i])) * d.vy[i];
+      }
+      load[0] = tally.virial[0][1] + kinetic_xy;
+    }
+    const double mean[2] = {
+        have_boundary_load ? 0.5 * (previous_boundary_load[0] + load[0]) : load[0],
+        have_boundary_load ? 0.5 * (previous_boundary_load[1] + load[1]) : load[1]};
+    if (walls())
+      work -= (mean[0] * cell.top_vx + mean[1] * cell.top_vy) * dt;  // wall velocity of the drift
+    else if (lees_edwards_shear())
+      work -= cell.shear_rate * mean[0] * dt;
+    previous_boundary_load[0] = load[0];
+    previous_boundary_load[1] = load[1];
+    have_boundary_load = true;
+    return work;
+  }
+
+  /// The balance covers every stage but compress (drag and affine moves are preparation).
+  void begin_balance() {
+    const Stage* st = stage();
+    if (!st || st->kind == StageKind::compress) return;
+    have_boundary_load = false;
+    diag.begin_stage(held_energy());
+  }
+
+  void start_diagnostics() {
+    PeriodModel periods;
+    periods.dt = dt;
+    periods.t_c = t_c;
+    periods.t_tangential = info.t_tangential;
+    periods.t_rolling = info.t_rolling;
+    periods.hertz = scene.contact.normal.model == NormalModel::hertz;
+    periods.characteristic_overlap_ratio = characteristic_overlap_ratio;
+    // An energy too small to judge: every disc moving by 1e-6 of its radius per period.
+    double floor = 0;
+    const double period = info.time_step_period > 0 ? info.time_step_period : 50 * dt;
+    for (std::size_t i = 0; i < d.size(); ++i)
+      if (d.kind[i] == DiscKind::free) {
+        const double v = 1e-6 * d.radius[i] / period;
+        floor += 0.5 * d.mass[i] * v * v;
+      }
+    diag.start(cursor.step, periods, floor);
+  }
+
   /// Advances one step; returns a failure when the state went bad.
   std::optional<Failure> step(bool record) {
     const Stage* st = stage();
@@ -650,13 +752,22 @@ struct Simulation::Impl {
     }
 
     // 4. forces, threshold
-    const bool need_virial =
-        barostat_x || barostat_y || compressing || record || (st && st->until.pressure_tolerance);
+    const bool balance = diag.balancing();
+    const bool need_virial = barostat_x || barostat_y || compressing || record ||
+                             (st && st->until.pressure_tolerance) ||
+                             (balance && lees_edwards_shear());
     (record        ? pass_record
      : need_virial ? pass_virial
                    : pass_forces)(d, list, geometry(), laws, dt, tally, team);
+    const double spin_before = balance && laws.has_threshold ? rotational_energy() : 0.0;
     apply_threshold();
     update_cell_forces();
+    if (balance) {
+      // The threshold's reset of the spin is dissipation too.
+      const double blocked = laws.has_threshold ? spin_before - rotational_energy() : 0.0;
+      diag.add_step(boundary_work_of_step(), tally.dissipated + blocked);
+    }
+    step_box_work = 0;
 
     // 5. second half kick
     double check = 0;
@@ -725,6 +836,8 @@ struct Simulation::Impl {
         "overlap h/R_ij = " + format_double(tally.max_overlap_ratio) + " between discs " +
         std::to_string(tally.worst_i) + " and " + std::to_string(tally.worst_j) +
         " exceeds integration.max_overlap = " + format_double(scene.integration.max_overlap);
+    if (tally.max_overlap_ratio >= 1)
+      f.message += ": the discs are passing through each other (h >= R_ij)";
     f.hint = time_step_hint();
     return f;
   }
@@ -815,6 +928,7 @@ struct Simulation::Impl {
 
   void emit_observables(RunObserver& obs) {
     const ObservableRecord r = make_record(tally);
+    diag.add_record(r);
     obs.on_observables(r);
     const Stage* st = stage();
     if (st && st->kind == StageKind::shear) obs.on_contact_forces(r, tally.forces);
@@ -923,14 +1037,24 @@ struct Simulation::Impl {
 
   // ---------------------------------------------------------------- run
   RunResult run(RunObserver& obs, const CancelToken& cancel) {
-    RunResult result;
-    result.info = info;
     if (setup_failure) {
+      RunResult result;
+      result.info = info;
       result.status = RunStatus::failed;
       result.failure = setup_failure;
       result.cursor = cursor;
       return result;
     }
+    start_diagnostics();
+    RunResult result = run_protocol(obs, cancel);
+    if (diag.balancing()) diag.end_stage(held_energy());
+    result.diagnostics = diag.finish();
+    return result;
+  }
+
+  RunResult run_protocol(RunObserver& obs, const CancelToken& cancel) {
+    RunResult result;
+    result.info = info;
     started = Clock::now();
     // The team lives for this call only; every return below ends it.
     WorkerTeam workers(std::max(1, options.threads));
@@ -947,6 +1071,7 @@ struct Simulation::Impl {
       refresh_tally();
       outputs(obs, true, 0.0);
     }
+    begin_balance();
     double last_progress = -1e9;
     std::int64_t steps_at_last = cursor.step;
     double rate = 0;
@@ -983,6 +1108,14 @@ struct Simulation::Impl {
         cursor.strain += strain_step;
         cursor.stage_strain += strain_step;
         if (record || scene.output.checkpoint_every) outputs(obs, record, seconds());
+        if (record && diag.balancing()) {
+          if (auto gained = diag.check_gain(held_energy(), cursor.step)) {
+            result.status = RunStatus::failed;
+            result.failure = gained;
+            result.cursor = cursor;
+            return result;
+          }
+        }
         if ((cursor.step & 63) == 0) {
           const double now = seconds();
           if (now - last_progress >= options.progress_interval_s) {
@@ -1002,8 +1135,12 @@ struct Simulation::Impl {
         refresh_tally();
         emit_observables(obs);
       }
+      if (diag.balancing()) diag.end_stage(held_energy());
       ++cursor.stage_index;
-      if (stage()) enter_stage();
+      if (stage()) {
+        enter_stage();
+        begin_balance();
+      }
     }
     obs.on_progress(progress(seconds(), rate));
     obs.on_checkpoint(snapshot());

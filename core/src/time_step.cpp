@@ -4,21 +4,56 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 namespace shearcell {
 
 namespace {
 
+/// The contact models the run will use: the scene's and every stage override.
+std::vector<const ContactModel*> contact_models(const Scene& scene) {
+  std::vector<const ContactModel*> models{&scene.contact};
+  for (const auto& stage : scene.protocol)
+    if (stage.contact) models.push_back(&*stage.contact);
+  return models;
+}
+
 /// The stiffest normal law of the scene and its stages sets the shortest contact time.
 NormalLaw stiffest_normal(const Scene& scene) {
   NormalLaw law = scene.contact.normal;
-  for (const auto& stage : scene.protocol)
-    if (stage.contact && stage.contact->normal.stiffness > law.stiffness)
-      law = stage.contact->normal;
+  for (const ContactModel* model : contact_models(scene))
+    if (model->normal.stiffness > law.stiffness) law = model->normal;
   return law;
 }
 
+/// The lightest pair: two of the smallest free discs (physics.md), R_ij = R/2, m_ij = m/2.
+struct LightestPair {
+  double radius = 0, mass = 0;  ///< of one disc
+  double r_ij() const { return 0.5 * radius; }
+  double m_ij() const { return 0.5 * mass; }
+  /// J_ij = (1/J + 1/J)^-1 with J = m R^2 / 2.
+  double j_ij() const { return 0.25 * mass * radius * radius; }
+};
+
+void shorten(double& period, double candidate) {
+  if (candidate > 0 && (period == 0 || candidate < period)) period = candidate;
+}
+
 }  // namespace
+
+double ModePeriods::shortest() const {
+  double t = 0;
+  for (double p : {normal, tangential, rolling}) shorten(t, p);
+  return t;
+}
+
+const char* ModePeriods::shortest_mode() const {
+  const double t = shortest();
+  if (t == 0) return "none";
+  if (tangential == t) return "tangential";
+  if (rolling == t) return "rolling";
+  return "normal";
+}
 
 TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
   TimeStepChoice choice;
@@ -33,8 +68,9 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
     r_max = std::max(r_max, discs.radius[i]);
     speed_max = std::max(speed_max, std::hypot(discs.vx[i], discs.vy[i]));
   }
+  const LightestPair pair{r_min, m_min};
   const NormalLaw law = stiffest_normal(scene);
-  const double m_ij = 0.5 * m_min, r_ij = 0.5 * r_min;
+  const double m_ij = pair.m_ij(), r_ij = pair.r_ij();
   double k_eff = law.stiffness;
   std::optional<double> overlap = scene.integration.characteristic_overlap;
   if (law.model == NormalModel::hertz) {
@@ -47,10 +83,29 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
         force = m_ij * (2 * speed_max) * (2 * speed_max) / r_min;
       if (force > 0) overlap = std::pow(force / (law.stiffness * std::sqrt(r_ij)), 2.0 / 3.0);
     }
-    if (overlap) k_eff = 1.5 * law.stiffness * std::sqrt(r_ij * *overlap);
+    if (overlap) {
+      k_eff = 1.5 * law.stiffness * std::sqrt(r_ij * *overlap);
+      choice.characteristic_overlap_ratio = *overlap / r_ij;
+    }
   }
   const bool can_estimate = law.model == NormalModel::linear || overlap.has_value();
-  if (can_estimate && discs.size() > 0) choice.t_c = std::numbers::pi * std::sqrt(m_ij / k_eff);
+  const bool has_discs = m_min > 0;
+  if (can_estimate && has_discs) {
+    choice.t_c = std::numbers::pi * std::sqrt(m_ij / k_eff);
+    choice.periods.normal = choice.t_c;
+  }
+  if (has_discs) {
+    // The springs do not depend on the overlap: their periods exist even where t_c does not.
+    for (const ContactModel* model : contact_models(scene)) {
+      if (model->tangential && model->tangential->stiffness > 0)
+        shorten(choice.periods.tangential,
+                std::numbers::pi * std::sqrt((m_ij / 3) / (model->tangential->stiffness * r_ij)));
+      if (model->rolling && model->rolling->stiffness > 0)
+        shorten(choice.periods.rolling,
+                std::numbers::pi *
+                    std::sqrt(pair.j_ij() / (model->rolling->stiffness * r_ij * r_ij * r_ij)));
+    }
+  }
 
   if (scene.integration.dt) {
     choice.dt = *scene.integration.dt;
@@ -66,7 +121,7 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
         "give integration.dt, or integration.characteristic_overlap, or a confining pressure"};
     return choice;
   }
-  choice.dt = fraction * choice.t_c;
+  choice.dt = fraction * choice.periods.shortest();
   return choice;
 }
 

@@ -26,6 +26,9 @@ class ForwardingObserver : public RunObserver {
     std::ostringstream line;
     line << "started: " << info.disc_count << " discs (" << info.free_disc_count
          << " free), dt=" << info.dt << ", t_c=" << info.t_c << ", dt/t_c=" << info.dt_over_t_c
+         << ", shortest mode " << info.time_step_mode << " (half period " << info.time_step_period
+         << ", dt/period=" << (info.time_step_period > 0 ? info.dt / info.time_step_period : 0)
+         << ")"
          << ", laws " << info.contact_laws;
     listener_.on_log(id_, line.str());
     for (const auto& w : info.warnings) listener_.on_log(id_, "warning: " + w);
@@ -85,6 +88,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
   // Shared with the HTTP threads (GET .../analysis while the job runs); RunAnalysis
   // serialises its calls itself.
   auto live = std::make_shared<analysis::RunAnalysis>();
+  RunDiagnostics diagnostics;
   try {
     EngineOptions options;
     options.threads = threads;
@@ -146,6 +150,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
     RunResult result = sim->run(observer, cancel);
     recorder.finish();
     out.cursor = result.cursor;
+    diagnostics = result.diagnostics;
     if (observer.nonfinite_step()) {
       out.kind = RunOutcome::Kind::failed;
       Failure f =
@@ -185,6 +190,12 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
     } catch (const std::exception& e) {
       listener.on_log(spec.id, std::string("analysis failed: ") + e.what());
     }
+    if (!out.summary.is_object()) out.summary = nlohmann::json::object();
+    out.summary["diagnostics"] = json::to_json(diagnostics);
+    out.summary["warnings"] = json::warnings_json(diagnostics);
+    for (const auto& w : diagnostics.warnings)
+      listener.on_log(spec.id,
+                      "warning (" + w.code + "): " + w.message + "; change " + w.parameter);
   }
   return out;
 }

@@ -54,7 +54,9 @@ const std::vector<std::string>& averaged_observables() {
                                                  "q",
                                                  "inertial_number",
                                                  "blocked_fraction",
-                                                 "sliding_fraction"};
+                                                 "sliding_fraction",
+                                                 "max_overlap",
+                                                 "mean_overlap"};
   return names;
 }
 

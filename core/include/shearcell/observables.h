@@ -38,6 +38,9 @@ struct ObservableRecord {
   double blocked_fraction = 0, sliding_fraction = 0;
   double wall_gap = 0;        ///< walls: L_z; else the cell height L_y
   double pressure_error = 0;  ///< (sigma_yy or p) relative to sigma_conf; 0 without pressure
+  double max_overlap = 0;     ///< largest h / R_ij over the contacts
+  double mean_overlap = 0;    ///< mean h / R_ij over the contacts
+  double large_overlap_fraction = 0;  ///< share of contacts with h / R_ij > 0.1
 
   template <class F>
   void for_each_scalar(F&& f) const {
@@ -64,6 +67,9 @@ struct ObservableRecord {
     f("sliding_fraction", sliding_fraction);
     f("wall_gap", wall_gap);
     f("pressure_error", pressure_error);
+    f("max_overlap", max_overlap);
+    f("mean_overlap", mean_overlap);
+    f("large_overlap_fraction", large_overlap_fraction);
   }
   template <class F>
   void for_each_scalar(F&& f) {

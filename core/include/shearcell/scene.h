@@ -163,7 +163,9 @@ struct Integration {
   std::optional<double> dt;                      ///< absolute time step
   std::optional<double> dt_fraction;             ///< of the estimated contact time t_c
   std::optional<double> characteristic_overlap;  ///< h* for the Hertz stiffness estimate
-  double max_overlap = 0.1;                      ///< h / R_ij that stops the run
+  /// h / R_ij that stops the run: 1 (h >= R_ij, at most the smaller radius) means discs
+  /// passing through each other; h / R_ij > 0.1 only warns (diagnostic_limits).
+  double max_overlap = 1.0;
   Preset preset = Preset::none;
   double skin = 0.0;  ///< Verlet skin; 0 = chosen by the engine (0.3 <R>)
 };

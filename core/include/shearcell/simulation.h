@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "shearcell/observables.h"
+#include "shearcell/run_diagnostics.h"
 #include "shearcell/scene.h"
 #include "shearcell/snapshot.h"
 
@@ -45,7 +46,12 @@ struct RunInfo {
   double t_c = 0;  ///< estimated contact time of the lightest pair
   double dt = 0;   ///< time step in use
   double dt_over_t_c = 0;
-  std::int64_t disc_count = 0;  ///< all discs, wall discs included
+  /// The mode with the shortest half period, which dt_fraction divides (physics.md
+  /// "Integration"): normal, tangential or rolling ("none" without an estimate).
+  std::string time_step_mode;
+  double time_step_period = 0;
+  double t_tangential = 0, t_rolling = 0;  ///< half periods of the springs; 0 when absent
+  std::int64_t disc_count = 0;             ///< all discs, wall discs included
   std::int64_t free_disc_count = 0;
   std::string contact_laws;  ///< e.g. "hertz+tangential+rolling+threshold"
   /// Choices of the scene that run but deserve a word (each names what to change).
@@ -92,6 +98,7 @@ struct RunResult {
   std::optional<Failure> failure;
   RunInfo info;
   RunCursor cursor;  ///< where the run stopped
+  RunDiagnostics diagnostics;
 };
 
 struct EngineOptions {

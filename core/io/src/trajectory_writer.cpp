@@ -58,7 +58,8 @@ bool dimensionless(const std::string& name) {
       "coordination_free", "solid_fraction",  "void_ratio",
       "inertial_number",   "strain",          "blocked_fraction",
       "sliding_fraction",  "pressure_error",  "fabric",
-      "stage_index",       "anisotropy_angle", "solid_fraction_bulk"};
+      "stage_index",       "anisotropy_angle", "solid_fraction_bulk",
+      "max_overlap",       "mean_overlap",    "large_overlap_fraction"};
   return std::find(std::begin(names), std::end(names), name) != std::end(names);
 }
 

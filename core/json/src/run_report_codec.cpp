@@ -48,6 +48,10 @@ nlohmann::json to_json(const RunInfo& info) {
   return {{"t_c", info.t_c},
           {"dt", info.dt},
           {"dt_over_t_c", info.dt_over_t_c},
+          {"time_step_mode", info.time_step_mode},
+          {"time_step_period", info.time_step_period},
+          {"t_tangential", info.t_tangential},
+          {"t_rolling", info.t_rolling},
           {"disc_count", info.disc_count},
           {"free_disc_count", info.free_disc_count},
           {"contact_laws", info.contact_laws},
@@ -59,6 +63,33 @@ nlohmann::json to_json(const Failure& failure) {
   if (failure.step) out["step"] = *failure.step;
   if (failure.disc) out["disc"] = *failure.disc;
   if (!failure.hint.empty()) out["hint"] = failure.hint;
+  return out;
+}
+
+nlohmann::json to_json(const RunDiagnostics& d) {
+  const EnergyBalance& e = d.energy;
+  return {{"steps_per_period", d.steps_per_period},
+          {"period_mode", d.period_mode},
+          {"energy_balance",
+           {{"boundary_work", e.boundary_work},
+            {"kinetic_change", e.kinetic_change},
+            {"elastic_change", e.elastic_change},
+            {"dissipation", e.dissipation},
+            {"scale", e.scale},
+            {"relative_residual", e.residual},
+            {"steps", e.steps}}},
+          {"max_overlap", d.max_overlap},
+          {"mean_overlap", d.mean_overlap},
+          {"large_overlap_fraction", d.large_overlap_fraction},
+          {"sliding_fraction", d.sliding_fraction},
+          {"records", d.records},
+          {"from_step", d.from_step}};
+}
+
+nlohmann::json warnings_json(const RunDiagnostics& d) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& w : d.warnings)
+    out.push_back({{"code", w.code}, {"message", w.message}, {"parameter", w.parameter}});
   return out;
 }
 

@@ -580,7 +580,7 @@ class SceneReader {
                              .value_or(Preset::none);
     integration.characteristic_overlap =
         r.number("characteristic_overlap", NumberRange::positive());
-    integration.max_overlap = r.number("max_overlap", NumberRange::open_closed(0, 1)).value_or(0.1);
+    integration.max_overlap = r.number("max_overlap", NumberRange::open_closed(0, 1)).value_or(1.0);
     integration.skin = r.number("skin", NumberRange::non_negative()).value_or(0.0);
     if (r.has("dt") && r.has("dt_fraction")) {
       r.error("dt_fraction", "give dt or dt_fraction, not both");

@@ -45,6 +45,8 @@ nlohmann::json to_json(const ObservableRecord& record);  ///< trajectory.md name
 nlohmann::json to_json(const Progress& progress);        ///< service.md progress object
 nlohmann::json to_json(const RunInfo& info);
 nlohmann::json to_json(const Failure& failure);  ///< {kind, message, step?, disc?, hint?}
+nlohmann::json to_json(const RunDiagnostics& diagnostics);        ///< without the warnings
+nlohmann::json warnings_json(const RunDiagnostics& diagnostics);  ///< [{code, message, parameter}]
 
 /// Non-finite doubles are never written as bare JSON: this returns false when any number in
 /// the document is NaN or infinite (callers treat that as numerical_instability).
