@@ -103,6 +103,7 @@ RunDiagnostics DiagnosticsTracker::finish() const {
   consider(t_normal, "normal");
   consider(periods_.t_tangential, "tangential");
   consider(periods_.t_rolling, "rolling");
+  consider(periods_.t_damping, "damping");
   out.steps_per_period = shortest > 0 && periods_.dt > 0 ? shortest / periods_.dt : 0.0;
 
   namespace lim = diagnostic_limits;

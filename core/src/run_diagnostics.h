@@ -24,7 +24,7 @@ struct HeldEnergy {
 struct PeriodModel {
   double dt = 0;
   double t_c = 0;  ///< normal contact time at the characteristic overlap (0: none)
-  double t_tangential = 0, t_rolling = 0;
+  double t_tangential = 0, t_rolling = 0, t_damping = 0;
   bool hertz = true;
   double characteristic_overlap_ratio = 0;  ///< h* / R_ij of the lightest pair (hertz)
 };

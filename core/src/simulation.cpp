@@ -211,6 +211,7 @@ struct Simulation::Impl {
     periods.normal = t_c;
     info.t_tangential = periods.tangential;
     info.t_rolling = periods.rolling;
+    info.t_damping = periods.damping;
     info.time_step_period = periods.shortest();
     info.time_step_mode = periods.shortest_mode();
     characteristic_overlap_ratio = ts.characteristic_overlap_ratio;
@@ -677,6 +678,7 @@ struct Simulation::Impl {
     periods.t_c = t_c;
     periods.t_tangential = info.t_tangential;
     periods.t_rolling = info.t_rolling;
+    periods.t_damping = info.t_damping;
     periods.hertz = scene.contact.normal.model == NormalModel::hertz;
     periods.characteristic_overlap_ratio = characteristic_overlap_ratio;
     // An energy too small to judge: every disc moving by 1e-6 of its radius per period.

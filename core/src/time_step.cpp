@@ -43,7 +43,7 @@ void shorten(double& period, double candidate) {
 
 double ModePeriods::shortest() const {
   double t = 0;
-  for (double p : {normal, tangential, rolling}) shorten(t, p);
+  for (double p : {normal, tangential, rolling, damping}) shorten(t, p);
   return t;
 }
 
@@ -52,6 +52,7 @@ const char* ModePeriods::shortest_mode() const {
   if (t == 0) return "none";
   if (tangential == t) return "tangential";
   if (rolling == t) return "rolling";
+  if (damping == t) return "damping";
   return "normal";
 }
 
@@ -104,6 +105,11 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
         shorten(choice.periods.rolling,
                 std::numbers::pi *
                     std::sqrt(pair.j_ij() / (model->rolling->stiffness * r_ij * r_ij * r_ij)));
+      double rate = model->normal.damping;
+      if (model->tangential) rate = std::max(rate, 3 * model->tangential->damping);
+      if (model->rolling)
+        rate = std::max(rate, model->rolling->damping * m_ij * r_ij * r_ij / pair.j_ij());
+      if (rate > 0) shorten(choice.periods.damping, std::numbers::pi / rate);
     }
   }
 

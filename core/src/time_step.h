@@ -16,7 +16,12 @@ struct ModePeriods {
   double normal = 0;      ///< t_c = pi sqrt(m_ij / k_eff)
   double tangential = 0;  ///< pi sqrt(m_t / (k_t R_ij)), 1/m_t = sum (1/m + R^2/J) = 3/m_ij
   double rolling = 0;     ///< pi sqrt(J_ij / (k_r R_ij^3)), J_ij = (1/J_i + 1/J_j)^-1
-  /// The shortest of the periods above and its name ("normal", "tangential", "rolling").
+  /// pi / rate of the fastest damping: the relative velocity of the pair decays at gamma_n,
+  /// 3 gamma_t (tangential, with the spin) and gamma_r m_ij R_ij^2 / J_ij = gamma_r / 2
+  /// (rolling). The damping is explicit: an overdamped contact needs rate x dt << 1.
+  double damping = 0;
+  /// The shortest of the periods above and its name ("normal", "tangential", "rolling",
+  /// "damping").
   double shortest() const;
   const char* shortest_mode() const;
 };

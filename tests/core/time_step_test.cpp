@@ -51,7 +51,7 @@ Oscillation measure_oscillation(const Scene& scene, RunInfo* info_out) {
   bool started = false;
   testing::FrameProbe probe([&](const Frame& f) {
     const double w = f.discs.torque[0];  // proportional to the spring's extension
-    if (started && w * last_w < 0) {  // linear interpolation of the zero
+    if (started && w * last_w < 0) {     // linear interpolation of the zero
       crossings.push_back(last_t + (f.time - last_t) * last_w / (last_w - w));
       if (crossings.size() > 1) peaks.push_back(peak);
       peak = 0;

@@ -66,7 +66,7 @@ TEST(SceneRoundTrip, DefaultsAreWrittenExplicitly) {
   EXPECT_EQ(written["boundary"]["aspect_ratio"], 1.0);
   EXPECT_EQ(written["protocol"][0]["max_steps"], 2'000'000);
   EXPECT_EQ(written["integration"]["dt_fraction"], 0.02);
-  EXPECT_EQ(written["integration"]["max_overlap"], 0.1);
+  EXPECT_EQ(written["integration"]["max_overlap"], 1.0);
   EXPECT_EQ(written["integration"]["skin"], 0.0);
   EXPECT_EQ(written["output"]["fields"],
             json({"position", "velocity", "angle", "angular_velocity"}));

@@ -684,7 +684,7 @@ TEST(Integration, DefaultsAndPresets) {
   Scene scene = scene_of(walls_scene());
   EXPECT_EQ(scene.integration.dt_fraction, 0.02);
   EXPECT_FALSE(scene.integration.dt.has_value());
-  EXPECT_EQ(scene.integration.max_overlap, 0.1);
+  EXPECT_EQ(scene.integration.max_overlap, 1.0);
   EXPECT_EQ(scene.integration.skin, 0.0);
   EXPECT_EQ(scene.integration.preset, Preset::none);
 

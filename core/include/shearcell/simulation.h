@@ -47,10 +47,11 @@ struct RunInfo {
   double dt = 0;   ///< time step in use
   double dt_over_t_c = 0;
   /// The mode with the shortest half period, which dt_fraction divides (physics.md
-  /// "Integration"): normal, tangential or rolling ("none" without an estimate).
+  /// "Integration"): normal, tangential, rolling or damping ("none" without an estimate).
   std::string time_step_mode;
   double time_step_period = 0;
   double t_tangential = 0, t_rolling = 0;  ///< half periods of the springs; 0 when absent
+  double t_damping = 0;                    ///< pi / the fastest damping rate; 0 undamped
   std::int64_t disc_count = 0;             ///< all discs, wall discs included
   std::int64_t free_disc_count = 0;
   std::string contact_laws;  ///< e.g. "hertz+tangential+rolling+threshold"

@@ -52,6 +52,7 @@ nlohmann::json to_json(const RunInfo& info) {
           {"time_step_period", info.time_step_period},
           {"t_tangential", info.t_tangential},
           {"t_rolling", info.t_rolling},
+          {"t_damping", info.t_damping},
           {"disc_count", info.disc_count},
           {"free_disc_count", info.free_disc_count},
           {"contact_laws", info.contact_laws},

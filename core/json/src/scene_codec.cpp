@@ -432,8 +432,25 @@ class SceneReader {
                     format_number(box[1]) + ")");
         }
       }
+      report_coincident_centres(particles.discs);
     }
     return boundary;
+  }
+
+  /// Two discs at one point have no contact normal (n = d / |d| is 0/0).
+  void report_coincident_centres(const std::vector<ListedDisc>& discs) {
+    std::vector<std::size_t> order(discs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return discs[a].position < discs[b].position ||
+             (discs[a].position == discs[b].position && a < b);
+    });
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      if (discs[order[k]].position != discs[order[k - 1]].position) continue;
+      error(child_pointer(child_pointer("/particles/discs", order[k]), "position"),
+            "has the same centre as disc " + std::to_string(order[k - 1]) +
+                ": coincident discs have no contact normal; move one of them");
+    }
   }
 
   // --- protocol ------------------------------------------------------------------------
