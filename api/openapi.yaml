@@ -593,6 +593,41 @@ components:
         job_id: {type: string}
         state: {$ref: "#/components/schemas/JobState"}
         partial: {type: boolean}
+        diagnostics: {$ref: "#/components/schemas/RunDiagnostics"}
+        warnings:
+          type: array
+          items: {$ref: "#/components/schemas/RunWarning"}
+    RunDiagnostics:
+      description: >
+        Cheap accuracy checks of every finished job (docs/diagnostics.md); a job's summary
+        holds them even when it never sheared (then without the analysis fields).
+      type: object
+      properties:
+        steps_per_period: {type: number, description: half period of the shortest mode / dt}
+        period_mode: {type: string, enum: [normal, tangential, rolling, damping, none]}
+        energy_balance:
+          type: object
+          properties:
+            boundary_work: {type: number}
+            kinetic_change: {type: number}
+            elastic_change: {type: number}
+            dissipation: {type: number}
+            scale: {type: number}
+            relative_residual: {type: number}
+            steps: {type: integer}
+        max_overlap: {type: number}
+        mean_overlap: {type: number}
+        large_overlap_fraction: {type: number}
+        sliding_fraction: {type: number}
+        records: {type: integer}
+        from_step: {type: integer}
+    RunWarning:
+      type: object
+      required: [code, message, parameter]
+      properties:
+        code: {type: string, enum: [steps_per_period, energy_balance, overlap, sliding]}
+        message: {type: string}
+        parameter: {type: string, description: JSON Pointer of the scene field to change}
     SweepRequest:
       type: object
       required: [scene, parameter, values]

@@ -563,8 +563,13 @@ void HttpApi::install(httplib::Server& server) {
       state = job->state;
     }
     bool partial = false;
-    // A job that never sheared has a summary of diagnostics only: nothing to analyse.
-    if (summary.is_object() && !summary.contains("critical_state")) summary = nullptr;
+    // The run diagnostics belong to the job (GET /v1/jobs/{id}), not to the analysis; a job
+    // that never sheared has a summary of diagnostics only: nothing to analyse.
+    if (summary.is_object()) {
+      summary.erase("diagnostics");
+      summary.erase("warnings");
+      if (!summary.contains("critical_state")) summary = nullptr;
+    }
     if (summary.is_null() && live && live->sheared_strain() > 0) {
       summary = analysis::to_json(live->finish());
       partial = true;

@@ -136,6 +136,11 @@ def case_restart():
     summary = json.loads(full.stdout)
     check(summary["status"] == "succeeded" and "analysis" in summary
           and "observables" in summary and "info" in summary, "summary JSON")
+    check(summary["diagnostics"]["steps_per_period"] > 10
+          and summary["diagnostics"]["energy_balance"]["steps"] > 0
+          and isinstance(summary["warnings"], list), "summary has the run diagnostics")
+    check("shortest mode" in full.stderr and summary["info"]["time_step_mode"] in
+          ("normal", "tangential", "rolling", "damping"), "start line names the governing mode")
     for stop in (20000, 48000):  # in the compression, then mid-shear with springs
         out = f"split{stop}.h5"
         a = run("run", SCENE, "--out", out, "--stop-after-steps", str(stop))

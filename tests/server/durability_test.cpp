@@ -126,7 +126,15 @@ TEST_F(Durability, ResumedJobHasTheAnalysisOfTheUninterruptedRun) {
   // The job summary (GET /v1/jobs/{id}) holds the same analysis.
   const json ja = get_json("/v1/jobs/" + running), jb = get_json("/v1/jobs/" + reference);
   ASSERT_TRUE(ja.contains("summary") && jb.contains("summary")) << ja.dump().substr(0, 300);
-  EXPECT_EQ(ja["summary"], jb["summary"]);
+  json sa = ja["summary"], sb = jb["summary"];
+  // The run diagnostics of a resumed job cover what it ran after the resume (from_step).
+  EXPECT_GT(sa["diagnostics"]["from_step"].get<std::int64_t>(), 0);
+  EXPECT_EQ(sb["diagnostics"]["from_step"], 0);
+  for (json* s : {&sa, &sb}) {
+    s->erase("diagnostics");
+    s->erase("warnings");
+  }
+  EXPECT_EQ(sa, sb);
 }
 
 TEST_F(Durability, CancellingBecomesCancelledAndFilesAreAtomic) {

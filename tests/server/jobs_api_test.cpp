@@ -69,6 +69,12 @@ TEST_F(JobsApi, JobRunsToSuccessWithEveryView) {
   EXPECT_TRUE(job["timings"]["run_s"].is_number());
   EXPECT_TRUE(job["summary"].is_object());
   EXPECT_TRUE(job["error"].is_null());
+  // Every job reports its run diagnostics (docs/diagnostics.md) and its warnings.
+  const json& diagnostics = job["summary"]["diagnostics"];
+  EXPECT_GT(diagnostics["steps_per_period"].get<double>(), 10) << diagnostics;
+  EXPECT_GT(diagnostics["energy_balance"]["steps"].get<std::int64_t>(), 0) << diagnostics;
+  EXPECT_GT(diagnostics["max_overlap"].get<double>(), 0) << diagnostics;
+  EXPECT_TRUE(job["summary"]["warnings"].is_array());
 
   const std::string base = "/v1/jobs/" + id;
   const json page = get_json(base + "/observables?after=0&limit=3");
@@ -90,6 +96,7 @@ TEST_F(JobsApi, JobRunsToSuccessWithEveryView) {
   ASSERT_TRUE(log);
   EXPECT_EQ(log->status, 200);
   EXPECT_NE(log->body.find("state succeeded"), std::string::npos);
+  EXPECT_NE(log->body.find("shortest mode"), std::string::npos) << log->body;
 
   auto traj = client()->Get((base + "/trajectory").c_str());
   ASSERT_TRUE(traj);
