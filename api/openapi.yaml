@@ -605,6 +605,7 @@ components:
       properties:
         steps_per_period: {type: number, description: half period of the shortest mode / dt}
         period_mode: {type: string, enum: [normal, tangential, rolling, damping, none]}
+        time_step_mode: {type: string, enum: [normal, tangential, rolling, damping, none], description: the mode whose half period dt_fraction divided}
         energy_balance:
           type: object
           properties:

@@ -78,6 +78,7 @@ std::optional<Failure> DiagnosticsTracker::check_gain(const HeldEnergy& now,
 
 RunDiagnostics DiagnosticsTracker::finish() const {
   RunDiagnostics out = totals_;
+  out.time_step_mode = periods_.time_step_mode;
   EnergyBalance& e = out.energy;
   e.steps = steps_;
   e.scale = std::max({std::abs(e.boundary_work), e.dissipation, held_max_, energy_floor_});

@@ -27,6 +27,7 @@ struct PeriodModel {
   double t_tangential = 0, t_rolling = 0, t_damping = 0;
   bool hertz = true;
   double characteristic_overlap_ratio = 0;  ///< h* / R_ij of the lightest pair (hertz)
+  std::string time_step_mode;
 };
 
 class DiagnosticsTracker {

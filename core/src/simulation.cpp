@@ -679,6 +679,7 @@ struct Simulation::Impl {
     periods.t_tangential = info.t_tangential;
     periods.t_rolling = info.t_rolling;
     periods.t_damping = info.t_damping;
+    periods.time_step_mode = info.time_step_mode;
     periods.hertz = scene.contact.normal.model == NormalModel::hertz;
     periods.characteristic_overlap_ratio = characteristic_overlap_ratio;
     // An energy too small to judge: every disc moving by 1e-6 of its radius per period.

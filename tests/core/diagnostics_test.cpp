@@ -63,28 +63,10 @@ TEST(Diagnostics, DampingAndSlipAreCountedAsDissipation) {
 
 /// A sheared packing of 64 discs: pressure-controlled Lees-Edwards or walls.
 Scene sheared_packing(BoundaryType type, double dt_fraction, double stiffness = 1e4) {
-  Scene s;
-  s.seed = 3;
-  s.particles.count = 64;
-  s.particles.radius = {RadiusDistribution::uniform_mass, 0.25, 1.0};
-  s.boundary.type = type;
-  s.boundary.confining_pressure = 1.0;
-  s.contact = testing::hertz(stiffness, 50);
-  s.contact.tangential = testing::spring(8e3, 25, 0.4, 0.32);
-  s.contact.rolling = testing::spring(2e3, 10, 0.1, 0.08);
-  s.contact.rotation_threshold = RotationThreshold{0.2};
-  Stage compress;
-  compress.kind = StageKind::compress;
-  compress.until.kinetic_energy_per_disc = 1e-4;
-  compress.max_steps = 200000;
-  compress.contact = testing::hertz(stiffness, 50);
-  Stage shear;
-  shear.kind = StageKind::shear;
-  shear.inertial_number = 1e-2;
-  shear.strain = 0.1;
-  s.protocol = {compress, shear};
+  Scene s = testing::small_sheared_packing(type, 64, 0.1, 3);
+  s.contact.normal.stiffness = stiffness;
+  s.protocol[0].contact->normal.stiffness = stiffness;
   s.integration.dt_fraction = dt_fraction;
-  s.output.observables_every = Interval{IntervalUnit::strain, 0.01};
   return s;
 }
 

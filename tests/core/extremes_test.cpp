@@ -68,29 +68,7 @@ void expect_clear_failure(const Scene& scene, const std::string& kind, const std
 /// A small frictional packing sheared under pressure: 36 discs, Lees-Edwards, the paper's
 /// contact model at k_n = 1e4, sigma = 1, I = 1e-2, strain 0.05.
 Scene small_shear() {
-  Scene s;
-  s.seed = 11;
-  s.particles.count = 36;
-  s.particles.radius = {RadiusDistribution::uniform_mass, 0.25, 1.0};
-  s.boundary.type = BoundaryType::lees_edwards;
-  s.boundary.confining_pressure = 1.0;
-  s.contact = testing::hertz(1e4, 50);
-  s.contact.tangential = testing::spring(8e3, 25, 0.4, 0.32);
-  s.contact.rolling = testing::spring(2e3, 10, 0.1, 0.08);
-  s.contact.rotation_threshold = RotationThreshold{0.2};
-  Stage compress;
-  compress.kind = StageKind::compress;
-  compress.until.kinetic_energy_per_disc = 1e-4;
-  compress.max_steps = 200000;
-  compress.contact = testing::hertz(1e4, 50);
-  Stage shear;
-  shear.kind = StageKind::shear;
-  shear.inertial_number = 1e-2;
-  shear.strain = 0.05;
-  s.protocol = {compress, shear};
-  s.integration.dt_fraction = 0.02;
-  s.output.observables_every = Interval{IntervalUnit::strain, 0.01};
-  return s;
+  return testing::small_sheared_packing(BoundaryType::lees_edwards, 36, 0.05, 11);
 }
 
 Scene with(std::function<void(Scene&)> change) {

@@ -42,6 +42,36 @@ inline Scene listed_scene(std::vector<ListedDisc> discs, Vec2 box, ContactModel 
   return s;
 }
 
+/// A small frictional packing (the paper's contact model at k_n = 1e4, mu_c = 0.2) under
+/// sigma_conf = 1: a frictionless compression, then shear at I = 1e-2 to `strain`, with a
+/// record every 0.01 of strain.
+inline Scene small_sheared_packing(BoundaryType type, std::int64_t count, double strain,
+                                   std::uint64_t seed) {
+  Scene s;
+  s.seed = seed;
+  s.particles.count = count;
+  s.particles.radius = {RadiusDistribution::uniform_mass, 0.25, 1.0};
+  s.boundary.type = type;
+  s.boundary.confining_pressure = 1.0;
+  s.contact = hertz(1e4, 50);
+  s.contact.tangential = spring(8e3, 25, 0.4, 0.32);
+  s.contact.rolling = spring(2e3, 10, 0.1, 0.08);
+  s.contact.rotation_threshold = RotationThreshold{0.2};
+  Stage compress;
+  compress.kind = StageKind::compress;
+  compress.until.kinetic_energy_per_disc = 1e-4;
+  compress.max_steps = 200000;
+  compress.contact = hertz(1e4, 50);
+  Stage shear;
+  shear.kind = StageKind::shear;
+  shear.inertial_number = 1e-2;
+  shear.strain = strain;
+  s.protocol = {compress, shear};
+  s.integration.dt_fraction = 0.02;
+  s.output.observables_every = Interval{IntervalUnit::strain, 0.01};
+  return s;
+}
+
 inline double disc_mass(double r, double density = 1.0) {
   return density * std::numbers::pi * r * r;
 }

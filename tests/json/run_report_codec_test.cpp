@@ -65,12 +65,36 @@ TEST(RunReportCodec, RunInfo) {
   info.free_disc_count = 1024;
   info.contact_laws = "hertz+tangential";
   info.warnings = {"reset = omega_only ..."};
+  info.time_step_mode = "tangential";
+  info.time_step_period = 0.02;
+  info.t_tangential = 0.02;
   const json out = to_json(info);
   EXPECT_EQ(out["t_c"], 0.05);
   EXPECT_EQ(out["free_disc_count"], 1024);
   EXPECT_EQ(out["contact_laws"], "hertz+tangential");
+  EXPECT_EQ(out["time_step_mode"], "tangential");
+  EXPECT_EQ(out["t_tangential"], 0.02);
+  EXPECT_EQ(out["t_rolling"], 0.0);
   EXPECT_EQ(out["warnings"], json::array({"reset = omega_only ..."}));
-  EXPECT_EQ(out.size(), 7u);
+  EXPECT_EQ(out.size(), 12u);
+}
+
+TEST(RunReportCodec, DiagnosticsAndWarnings) {
+  RunDiagnostics d;
+  d.steps_per_period = 5;
+  d.period_mode = "tangential";
+  d.energy.residual = 0.2;
+  d.max_overlap = 0.3;
+  d.warnings.push_back({"steps_per_period", "only 5 steps", "/integration/dt_fraction"});
+  const json out = to_json(d);
+  EXPECT_EQ(out["steps_per_period"], 5.0);
+  EXPECT_EQ(out["energy_balance"]["relative_residual"], 0.2);
+  EXPECT_EQ(out["max_overlap"], 0.3);
+  const json warnings = warnings_json(d);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0]["parameter"], "/integration/dt_fraction");
+  EXPECT_EQ(warnings[0]["code"], "steps_per_period");
+  EXPECT_TRUE(warnings_json(RunDiagnostics{}).is_array());
 }
 
 TEST(RunReportCodec, FailureWritesOptionalMembersOnlyWhenSet) {

@@ -32,7 +32,9 @@ struct RunDiagnostics {
   /// Steps per half period of the shortest mode, with the Hertz stiffness at the largest
   /// overlap reached (fewer than at the characteristic overlap when contacts press harder).
   double steps_per_period = 0;
-  std::string period_mode;  ///< normal, tangential or rolling
+  std::string period_mode;  ///< normal, tangential, rolling or damping
+  /// The mode whose half period dt_fraction divided at the start (RunInfo::time_step_mode).
+  std::string time_step_mode;
   EnergyBalance energy;
   double max_overlap = 0;             ///< largest h / R_ij over the records
   double mean_overlap = 0;            ///< mean over the records of their mean h / R_ij

@@ -71,6 +71,7 @@ nlohmann::json to_json(const RunDiagnostics& d) {
   const EnergyBalance& e = d.energy;
   return {{"steps_per_period", d.steps_per_period},
           {"period_mode", d.period_mode},
+          {"time_step_mode", d.time_step_mode},
           {"energy_balance",
            {{"boundary_work", e.boundary_work},
             {"kinetic_change", e.kinetic_change},
