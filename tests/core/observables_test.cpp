@@ -81,8 +81,9 @@ TEST(Stress, MuStarBulkUsesSigmaXyAndTheAsymmetryIsTheTorqueDensity) {
   s.discs.omega[0] = s.discs.omega[1] = 1.0;
   s.cell.lx = s.cell.ly = 20;
   Scene scene = packing_scene(BoundaryType::periodic, NormalModel::linear);
-  // A spring too soft to matter: measure() evaluates the pass again, one dt later.
-  scene.contact.tangential = SpringLaw{1e-6, 10, 100, 100};
+  // A spring too soft to matter: measure() evaluates the pass again, one dt later, and the
+  // spring is advanced by v_t dt before its force (k R_ij v_t dt ~ 1e-26 here).
+  scene.contact.tangential = SpringLaw{1e-15, 10, 100, 100};
   Simulation sim(scene, s, true);
   ASSERT_FALSE(sim.setup_failure());
   const ObservableRecord r = sim.measure();
