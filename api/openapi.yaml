@@ -203,6 +203,30 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/Conflict"}
+  /v1/jobs/{id}/resume:
+    parameters:
+      - $ref: "#/components/parameters/JobId"
+    post:
+      tags: [jobs]
+      operationId: resumeJob
+      summary: Continue a failed or cancelled job from its last checkpoint.
+      description: >-
+        The job goes back to queued (a state event with resumed true, previous_state,
+        from_checkpoint and previous_error) and runs again, on the local pool or as a new
+        Slurm job, from checkpoint.h5 when there is one, else from the start. The result is
+        bit-identical to a run that was never stopped; observable records already in the
+        event log are not logged twice. The event log continues after the previous end
+        event. 409 job-not-resumable for a job that succeeded or has not finished.
+      responses:
+        "202":
+          description: Queued again.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Job"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "503": {$ref: "#/components/responses/Unavailable"}
   /v1/jobs/{id}/observables:
     parameters:
       - $ref: "#/components/parameters/JobId"
@@ -434,7 +458,7 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     Conflict:
-      description: "The job's state does not allow it: job-finished (cancel), job-running (delete), job-not-finished (trajectory), analysis-unavailable."
+      description: "The job's state does not allow it: job-finished (cancel), job-running (delete), job-not-finished (trajectory), analysis-unavailable, job-not-resumable (resume)."
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
@@ -674,7 +698,17 @@ components:
         version: {type: string}
         api_version: {type: string}
         versions: {type: object}
-        executor: {type: string}
+        executor: {type: string, enum: [local, slurm]}
+        slurm:
+          description: With executor slurm (else null); docs/cluster.md.
+          nullable: true
+          type: object
+          properties:
+            partition: {type: string, description: the partition jobs are submitted to (the default one resolved at start)}
+            account: {type: string, description: "'' = the user's default account"}
+            time_limit: {type: string, description: sbatch --time of every job}
+            cpus_per_task: {type: integer, description: --threads-per-job}
+            shared_dir: {type: string, description: where the job directories live}
         workers: {type: integer}
         threads_per_job: {type: integer}
         worker_nice: {type: integer, minimum: 0, maximum: 19, description: nice levels the simulation threads run below the HTTP threads}
@@ -707,6 +741,7 @@ x-problem-types:
   job-finished: {status: 409, title: The job has already finished}
   job-running: {status: 409, title: The job is still running}
   job-not-finished: {status: 409, title: The job has not finished}
+  job-not-resumable: {status: 409, title: Only a failed or cancelled job can be resumed}
   analysis-unavailable: {status: 409, title: No sheared strain to analyse yet}
   body-too-large: {status: 413, title: The request body exceeds the size limit}
   unsupported-media-type: {status: 415, title: The request body is not JSON}

@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config git curl
   libeigen3-dev libcpp-httplib-dev nlohmann-json3-dev libhdf5-dev hdf5-tools libgtest-dev
   python3-numpy python3-h5py python3-matplotlib python3-pytest python3-venv
+  slurm-wlm munge  # tests/slurm: a single-node Slurm for the Slurm executor's tests
 )
 [ "${WITH_LAMMPS:-0}" = 1 ] && packages+=(lammps)
 missing=()

@@ -7,4 +7,8 @@ if(SRC)
   target_link_libraries(shearcell_server PUBLIC shearcell_core shearcell_json shearcell_io shearcell_analysis PkgConfig::HTTPLIB Threads::Threads PRIVATE shearcell_warnings)
   add_executable(shearcelld src/main.cpp)
   target_link_libraries(shearcelld PRIVATE shearcell_server shearcell_warnings)
+  # What the Slurm executor runs on a compute node; built beside shearcelld, which finds it
+  # there (--slurm-runner overrides).
+  add_executable(shearcell-run-job node/run_job_main.cpp)
+  target_link_libraries(shearcell-run-job PRIVATE shearcell_server shearcell_warnings)
 endif()

@@ -14,6 +14,7 @@
 #include "shearcell/analysis/run_analysis.h"
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/id_generator.h"
+#include "shearcell/server/node_run_files.h"
 #include "shearcell/version.h"
 
 namespace shearcell::server {
@@ -286,6 +287,7 @@ void HttpApi::install(httplib::Server& server) {
       {"/v1/jobs", "GET, POST"},
       {R"(/v1/jobs/([^/]+))", "GET, DELETE"},
       {R"(/v1/jobs/([^/]+)/cancel)", "POST"},
+      {R"(/v1/jobs/([^/]+)/resume)", "POST"},
       {R"(/v1/jobs/([^/]+)/(observables|events|log|trajectory|analysis))", "GET"},
       {"/v1/sweeps", "POST"},
       {R"(/v1/sweeps/([^/]+))", "GET"},
@@ -338,7 +340,14 @@ void HttpApi::install(httplib::Server& server) {
                  {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
                                        std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
                                        std::to_string(NLOHMANN_JSON_VERSION_PATCH)}}},
-               {"executor", "local"},
+               {"executor", config_.executor},
+               {"slurm", config_.executor != "slurm"
+                             ? nlohmann::json()
+                             : nlohmann::json{{"partition", config_.slurm.partition},
+                                              {"account", config_.slurm.account},
+                                              {"time_limit", config_.slurm.time_limit},
+                                              {"cpus_per_task", config_.threads_per_job},
+                                              {"shared_dir", config_.slurm.shared_dir}}},
                {"workers", config_.workers},
                {"threads_per_job", config_.threads_per_job},
                {"worker_nice", config_.worker_nice},
@@ -407,6 +416,11 @@ void HttpApi::install(httplib::Server& server) {
               [this](const Request& req, Response& res, const httplib::ContentReader& reader) {
                 drain_body(req, reader);
                 send_result(res, jobs_.cancel(req.matches[1]));
+              });
+  server.Post(R"(/v1/jobs/([^/]+)/resume)",
+              [this](const Request& req, Response& res, const httplib::ContentReader& reader) {
+                drain_body(req, reader);
+                send_result(res, jobs_.resume(req.matches[1]));
               });
   server.Get(R"(/v1/jobs/([^/]+)/log)", [this](const Request& req, Response& res) {
     auto job = jobs_.find(req.matches[1]);
@@ -566,6 +580,13 @@ void HttpApi::install(httplib::Server& server) {
     if (summary.is_null() && live && live->sheared_strain() > 0) {
       summary = analysis::to_json(live->finish());
       partial = true;
+    }
+    std::string text;  // a job running on another node (Slurm) writes its partial analysis
+    if (summary.is_null() && !is_terminal(state) &&
+        DurableFile::read(NodeRunFiles::partial_analysis_path(job->dir), text)) {
+      summary = nlohmann::json::parse(text, nullptr, false);
+      partial = !summary.is_discarded();
+      if (summary.is_discarded()) summary = nullptr;
     }
     if (summary.is_null())
       return send_problem(

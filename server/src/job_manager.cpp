@@ -470,6 +470,7 @@ void JobManager::recover() {
     }
   }
   for (auto& job : resume) {
+    if (reattach(*job)) continue;  // still running on the cluster
     JobSpec spec = spec_for(*job);
     spec.resume = true;
     spec.logged_observables = job->events.count("observables");
@@ -490,6 +491,7 @@ void JobManager::recover() {
     DaemonLog::write(LogLevel::info, "job_resumed", {{"job", job->id}});
   }
   for (auto& job : requeue) {
+    if (reattach(*job)) continue;  // still pending on the cluster
     executor_->submit(spec_for(*job), true);
     DaemonLog::write(LogLevel::info, "job_requeued", {{"job", job->id}});
   }
@@ -591,7 +593,10 @@ void JobManager::on_finished(const std::string& id, const RunOutcome& outcome) {
     }
     case RunOutcome::Kind::cancelled:
     case RunOutcome::Kind::interrupted:
-      transition_locked(*job, JobState::cancelled);
+      // A reason when someone else cancelled it (scancel on the cluster).
+      transition_locked(*job, JobState::cancelled,
+                        outcome.failure ? nlohmann::json{{"reason", outcome.failure->message}}
+                                        : nlohmann::json{});
       break;
   }
 }

@@ -28,6 +28,11 @@ void Metrics::count_finished(const std::string& state) {
   ++finished_[state];
 }
 
+void Metrics::count_slurm_failure(const std::string& kind) {
+  std::lock_guard lock(mutex_);
+  ++slurm_failures_[kind];
+}
+
 std::string Metrics::render(const MetricGauges& g) const {
   std::ostringstream o;
   std::lock_guard lock(mutex_);
@@ -72,6 +77,13 @@ std::string Metrics::render(const MetricGauges& g) const {
   scalar(o, "shearcell_events_total", "counter", "Events appended to job logs.", events_.load());
   scalar(o, "shearcell_simulation_steps_total", "counter", "Time steps run by all jobs.",
          steps_.load());
+  scalar(o, "shearcell_slurm_submissions_total", "counter",
+         "sbatch submissions accepted by Slurm (a sweep's job array counts once).",
+         slurm_submissions_.load());
+  o << "# HELP shearcell_slurm_failures_total Slurm submissions refused (kind=submit) and jobs "
+       "Slurm ended as failed, by kind.\n# TYPE shearcell_slurm_failures_total counter\n";
+  for (const auto& [kind, n] : slurm_failures_)
+    o << "shearcell_slurm_failures_total{kind=\"" << kind << "\"} " << n << "\n";
   scalar(o, "shearcell_uptime_seconds", "gauge", "Seconds since the daemon started.", g.uptime_s);
   return o.str();
 }

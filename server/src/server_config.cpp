@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "slurm_options.h"
+
 namespace shearcell::server {
 namespace {
 
@@ -44,6 +46,9 @@ std::string usage_text() {
          "                  [--max-body-bytes N] [--max-streams N] [--http-threads N]\n"
          "                  [--retain-days D] [--max-disk BYTES] [--heartbeat-s S]\n"
          "                  [--log-level debug|info|warn|error]\n"
+         "                  [--executor local|slurm] [--shared-dir DIR] [--slurm-partition P]\n"
+         "                  [--slurm-account A] [--slurm-time-limit T] [--slurm-poll-s S]\n"
+         "                  [--slurm-runner PATH]   (docs/cluster.md)\n"
          "defaults: 127.0.0.1:8080, ./data, 1 worker x 1 thread at nice +10; port 0 = ephemeral\n";
 }
 
@@ -126,7 +131,9 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
          return v == "debug" || v == "info" || v == "warn" || v == "error";
        })},
   };
+  add_slurm_options(options, c);
   bool streams_given = false;
+  bool data_dir_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string key = args[i];
     std::string value;
@@ -153,7 +160,9 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
     }
     if (!it->second(value)) return fail("invalid value '" + value + "' for " + key);
     if (key == "--max-streams") streams_given = true;
+    if (key == "--data-dir") data_dir_given = true;
   }
+  if (auto problem = check_slurm_options(c, data_dir_given, args)) return fail(*problem);
   if (!streams_given) c.max_streams = std::max(1, c.http_threads - 4);
   if (c.max_streams >= c.http_threads) {
     // One pooled thread per connection: streams must leave threads for ordinary requests.
@@ -161,7 +170,8 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
                 ") must be below --http-threads (" + std::to_string(c.http_threads) + ")");
   }
   const unsigned cores = hardware_threads == 0 ? 1 : hardware_threads;
-  const long demand = static_cast<long>(c.workers) * c.threads_per_job;
+  // With Slurm the simulations run on the cluster's nodes, not on this machine's cores.
+  const long demand = c.executor == "slurm" ? 0 : static_cast<long>(c.workers) * c.threads_per_job;
   if (!c.allow_oversubscribe && demand > static_cast<long>(cores)) {
     return fail("--workers x --threads-per-job = " + std::to_string(demand) + " exceeds the " +
                 std::to_string(cores) + " cores; pass --allow-oversubscribe to insist");

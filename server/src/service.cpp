@@ -18,6 +18,7 @@
 #include "shearcell/server/job_store.h"
 #include "shearcell/server/local_executor.h"
 #include "shearcell/server/metrics.h"
+#include "shearcell/server/slurm_executor.h"
 #include "shearcell/server/stream_gate.h"
 #include "shearcell/server/sweep_manager.h"
 
@@ -66,8 +67,13 @@ bool Service::start(std::string& error) {
   store_ = std::make_unique<JobStore>(config_.data_dir);
   jobs_ = std::make_unique<JobManager>(config_, *store_, *metrics_);
   sweeps_ = std::make_unique<SweepManager>(*jobs_, *store_);
-  executor_ = std::make_unique<LocalExecutor>(config_.workers, config_.threads_per_job,
-                                              config_.worker_nice, config_.max_queue, *jobs_);
+  if (config_.executor == "slurm") {
+    if (!SlurmExecutor::prepare(config_, error)) return false;
+    executor_ = std::make_unique<SlurmExecutor>(config_, *jobs_, *metrics_);
+  } else {
+    executor_ = std::make_unique<LocalExecutor>(config_.workers, config_.threads_per_job,
+                                                config_.worker_nice, config_.max_queue, *jobs_);
+  }
   jobs_->set_executor(executor_.get());
   const auto started = std::chrono::steady_clock::now();
   api_ = std::make_unique<HttpApi>(config_, *jobs_, *sweeps_, *metrics_, *gate_, [this, started] {

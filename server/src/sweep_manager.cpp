@@ -168,6 +168,14 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
                           {"tags", base_tags},
                           {"cancel_requested", false},
                           {"jobs", nlohmann::json::array()}};
+  // The executor may run the sweep's jobs as one unit (a Slurm job array); they are
+  // submitted when the batch closes, also when a creation throws.
+  struct Batch {
+    JobManager& jobs;
+    explicit Batch(JobManager& j) : jobs(j) { jobs.begin_batch(); }
+    ~Batch() { jobs.end_batch(); }
+  };
+  std::optional<Batch> batch(std::in_place, jobs_);
   for (auto& [value, seed, prepared] : planned) {
     std::map<std::string, std::string> tags = base_tags;
     tags["sweep"] = id;
@@ -178,6 +186,7 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
     if (!job) break;  // the queue filled meanwhile: the sweep keeps the jobs it got
     sweep["jobs"].push_back({{"value", value}, {"seed", used_seed}, {"job_id", job->id}});
   }
+  batch.reset();
   store_.save_sweep(id, sweep);
   {
     std::lock_guard lock(mutex_);

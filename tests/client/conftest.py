@@ -31,6 +31,14 @@ import shearcell  # noqa: E402
 from scenes import small_scene  # noqa: E402
 
 
+def executor_args(data_dir: Path) -> List[str]:
+    """SHEARCELL_EXECUTOR=slurm runs the suite's daemons on Slurm, the job store on the
+    shared directory (tests/slurm/run_tests.sh sets it, with a cluster it started)."""
+    if os.environ.get("SHEARCELL_EXECUTOR") == "slurm":
+        return ["--executor", "slurm", "--shared-dir", str(data_dir), "--slurm-poll-s", "0.25"]
+    return []
+
+
 def daemon_binary() -> Path:
     return Path(os.environ.get("SHEARCELL_DAEMON") or REPO / "build" / "bin" / "shearcelld")
 
@@ -64,7 +72,8 @@ class Daemon:
         self.log_path = log_path
         stderr = open(log_path, "wb")
         cmd = [str(self.binary), "--port", str(port if port is not None else 0),
-               "--data-dir", str(self.data_dir), "--workers", str(self.workers), *self.extra_args]
+               "--data-dir", str(self.data_dir), "--workers", str(self.workers),
+               *executor_args(self.data_dir), *self.extra_args]
         self.process = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=stderr, stdin=subprocess.DEVNULL)
         stderr.close()
         deadline = time.monotonic() + timeout

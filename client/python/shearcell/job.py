@@ -131,6 +131,15 @@ class Job(Resource):
             self.document.update(doc)
         return doc if isinstance(doc, dict) else {}
 
+    def resume(self) -> Dict[str, Any]:
+        """Continue a failed or cancelled job from its last checkpoint (bit-identical to a
+        run that was never stopped); it is queued again and ``wait()`` follows it to its
+        new end. Raises Conflict if it succeeded or has not finished."""
+        doc = self._transport.json("POST", self._path("/resume"))
+        if isinstance(doc, dict) and doc.get("state"):
+            self.document.update(doc)
+        return doc if isinstance(doc, dict) else {}
+
     def delete(self) -> None:
         """Forget a finished job and its files; raises Conflict while it is not finished."""
         self._transport.request("DELETE", self._path())

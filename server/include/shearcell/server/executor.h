@@ -20,6 +20,15 @@ class Executor {
   virtual void start() = 0;
   /// force: queue even beyond the limit (jobs recovered at start were already accepted).
   virtual SubmitResult submit(JobSpec spec, bool force = false) = 0;
+  /// A job recovered from the store that may still run outside this process (a Slurm
+  /// job): follow it and return true instead of being submitted again.
+  virtual bool reattach(const JobSpec& spec) {
+    (void)spec;
+    return false;
+  }
+  /// Submissions between these calls may run as one unit (a Slurm job array): a sweep.
+  virtual void begin_batch() {}
+  virtual void end_batch() {}
   /// A queued job is removed (never reported); a running one is asked to stop and reports
   /// cancelled through the listener.
   virtual CancelResult cancel(const std::string& id) = 0;

@@ -65,6 +65,12 @@ class JobManager : public JobListener {
   ApiResult get(const std::string& id) const;
   ApiResult list(const JobListQuery& q) const;
   ApiResult cancel(const std::string& id);
+  /// POST /v1/jobs/{id}/resume: a failed or cancelled job continues from its last
+  /// checkpoint (job_resume.cpp).
+  ApiResult resume(const std::string& id);
+  /// A sweep's jobs are created between these: the executor may run them as one unit.
+  void begin_batch() { executor_->begin_batch(); }
+  void end_batch() { executor_->end_batch(); }
   ApiResult remove(const std::string& id);
   std::map<std::string, std::int64_t> count_by_state() const;
   /// Deletes finished jobs older than --retain-days.
@@ -87,6 +93,8 @@ class JobManager : public JobListener {
 
  private:
   JobSpec spec_for(const Job& job) const;
+  /// After a restart: true when the executor follows the job where it still runs.
+  bool reattach(Job& job);
   void transition_locked(Job& job, JobState to, nlohmann::json extra = {});
   /// Every event goes through here, so shearcell_events_total counts them all.
   void append_event(Job& job, const std::string& type, nlohmann::json data, bool sync = false);

@@ -32,6 +32,9 @@ class Metrics {
   void count_observables() { observables_.fetch_add(1); }
   void count_events() { events_.fetch_add(1); }
   void add_steps(std::int64_t n) { steps_.fetch_add(n); }
+  void count_slurm_submission() { slurm_submissions_.fetch_add(1); }
+  /// kind: submit (sbatch refused), time_limit, node_failure, slurm_failed, lost, ...
+  void count_slurm_failure(const std::string& kind);
   std::string render(const MetricGauges& gauges) const;
 
  private:
@@ -46,6 +49,8 @@ class Metrics {
   std::atomic<std::uint64_t> jobs_submitted_{0}, jobs_resumed_{0}, streams_rejected_{0},
       observables_{0}, events_{0};
   std::atomic<std::int64_t> steps_{0};
+  std::atomic<std::uint64_t> slurm_submissions_{0};
+  std::map<std::string, std::uint64_t> slurm_failures_;  ///< by kind (guarded by mutex_)
 };
 
 }  // namespace shearcell::server

@@ -9,6 +9,17 @@
 
 namespace shearcell::server {
 
+/// The Slurm executor's knobs (--executor slurm): jobs run as Slurm jobs whose job
+/// directories live in shared_dir, which every node sees.
+struct SlurmConfig {
+  std::string shared_dir;               ///< the job store (replaces --data-dir)
+  std::string partition;                ///< "" = the cluster's default partition
+  std::string account;                  ///< "" = the user's default account
+  std::string time_limit = "01:00:00";  ///< sbatch --time
+  double poll_s = 2;                    ///< squeue interval and event-file follow interval
+  std::string runner;  ///< shearcell-run-job on the nodes; "" = the one beside shearcelld
+};
+
 struct ServerConfig {
   std::string bind = "127.0.0.1";  ///< loopback by default: opening the service is a choice
   int port = 8080;                 ///< 0 = ephemeral (the actual port is logged at start)
@@ -28,8 +39,10 @@ struct ServerConfig {
   double retain_days = 0;      ///< 0 = keep finished jobs until deleted
   std::uint64_t max_disk = 0;  ///< bytes; 0 = unbounded
   std::string log_level = "info";
-  double heartbeat_s = 5;  ///< stream heartbeat interval (frees threads of dead clients)
-  double max_wait_s = 30;  ///< upper bound of the observables long-poll
+  double heartbeat_s = 5;          ///< stream heartbeat interval (frees threads of dead clients)
+  double max_wait_s = 30;          ///< upper bound of the observables long-poll
+  SlurmConfig slurm;               ///< used with executor == "slurm" (docs/cluster.md)
+  std::string executor = "local";  ///< local (worker threads here) or slurm
 };
 
 /// Result of reading argv: a config, or a message (and whether it was --help).
