@@ -81,14 +81,6 @@ std::string last_output_line(const std::string& path) {
   return line.size() > 300 ? line.substr(0, 300) : line;
 }
 
-Failure failure(std::string kind, std::string message, std::string hint = {}) {
-  Failure f;
-  f.kind = std::move(kind);
-  f.message = std::move(message);
-  f.hint = std::move(hint);
-  return f;
-}
-
 }  // namespace
 
 struct SlurmExecutor::Tracked {
@@ -245,6 +237,9 @@ void SlurmExecutor::submit_group(std::vector<JobSpec> specs) {
         DaemonLog::write(LogLevel::error, "slurm_record_failed",
                          {{"job", t->id}, {"what", e.what()}});
       }
+      listener_.on_log(t->id, "submitted as Slurm job " + t->record.slurm_id + " (attempt " +
+                                  std::to_string(t->record.attempt) + ", partition " +
+                                  config_.slurm.partition + ")");
       DaemonLog::write(
           LogLevel::info, "slurm_submitted",
           {{"job", t->id}, {"slurm_job", t->record.slurm_id}, {"attempt", t->record.attempt}});
@@ -431,7 +426,7 @@ void SlurmExecutor::finish(Tracked& t, const std::string& state, const std::stri
       reason.empty() || reason == "None" ? "" : " (reason " + reason + ")";
   auto fail = [&](const std::string& kind, const std::string& message, const std::string& hint) {
     out.kind = RunOutcome::Kind::failed;
-    out.failure = failure(kind, message, hint);
+    out.failure = Failure{kind, message, std::nullopt, std::nullopt, hint};
     if (kind != "slurm_submit") metrics_.count_slurm_failure(kind);
   };
   const std::string resume_hint =
@@ -453,7 +448,7 @@ void SlurmExecutor::finish(Tracked& t, const std::string& state, const std::stri
                                   " was cancelled outside shearcelld (scancel or an "
                                   "administrator)" +
                                   reason_text;
-      out.failure = failure("cancelled", message, resume_hint);
+      out.failure = Failure{"cancelled", message, std::nullopt, std::nullopt, resume_hint};
       listener_.on_log(t.id, message);
     }
   } else if (state == "TIMEOUT") {

@@ -62,9 +62,12 @@ std::optional<std::string> check_slurm_options(ServerConfig& c, bool data_dir_gi
     return "--executor slurm needs --shared-dir DIR: a directory every compute node sees, "
            "where the job directories live";
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (data_dir_given &&
-      fs::weakly_canonical(c.data_dir, ec) != fs::weakly_canonical(c.slurm.shared_dir, ec))
+  auto same = [](const std::string& a, const std::string& b) {
+    std::error_code ec;  // "/a" and "/a/" are one directory
+    return (fs::weakly_canonical(a, ec) / "").lexically_normal() ==
+           (fs::weakly_canonical(b, ec) / "").lexically_normal();
+  };
+  if (data_dir_given && !same(c.data_dir, c.slurm.shared_dir))
     return "with --executor slurm the job store lives in --shared-dir (" + c.slurm.shared_dir +
            "); drop --data-dir " + c.data_dir + " or give the same directory";
   c.data_dir = c.slurm.shared_dir;

@@ -6,7 +6,5 @@ if(TARGET shearcelld AND EXISTS /usr/bin/python3)
   set_tests_properties(slurm_executor PROPERTIES
     SKIP_RETURN_CODE 77
     TIMEOUT 400
-    LABELS "slurm"
-    # One Slurm at a time: the cluster's ports are fixed.
-    RESOURCE_LOCK slurm_cluster)
+    LABELS "slurm")
 endif()

@@ -23,6 +23,7 @@ if [ $rc -ne 0 ]; then
 fi
 eval "$out"
 trap '"$HERE/stop_cluster.sh"' EXIT
+trap 'exit 1' INT TERM  # (ctest's timeout) the EXIT trap still stops the cluster
 export SHEARCELL_EXECUTOR=slurm
 status=0
 /usr/bin/python3 -m pytest -q -p no:cacheprovider "$REPO/tests/client/test_jobs.py" \

@@ -20,8 +20,6 @@
 #   MinJobAge=300: scontrol keeps a finished job for 5 minutes.
 set -euo pipefail
 CLUSTER_DIR=${CLUSTER_DIR:-/tmp/shearcell-slurm}
-CTLD_PORT=${SLURMCTLD_PORT:-16817}
-SLURMD_PORT=${SLURMD_PORT:-16818}
 NODE=${SLURM_NODE_NAME:-scnode}
 
 for exe in munged slurmctld slurmd sinfo sbatch; do
@@ -54,6 +52,14 @@ if ! [ -S "$MUNGE_SOCKET" ] || ! munge -n -S "$MUNGE_SOCKET" >/dev/null 2>&1; th
     --seed-file="$CLUSTER_DIR/munge/munged.seed"
 fi
 
+# Free ports unless given: several clusters (other checkouts' test runs) may be up at once.
+read -r free1 free2 < <(/usr/bin/python3 -c '
+import socket
+s = [socket.socket() for _ in range(2)]
+for x in s: x.bind(("127.0.0.1", 0))
+print(*(x.getsockname()[1] for x in s))')
+CTLD_PORT=${SLURMCTLD_PORT:-$free1}
+SLURMD_PORT=${SLURMD_PORT:-$free2}
 cpus=${SLURM_TEST_CPUS:-4}
 mem=$(awk '/MemTotal/ {print int($2 / 1024 / 2)}' /proc/meminfo)
 cat > "$CLUSTER_DIR/slurm.conf" <<CONF
