@@ -67,8 +67,8 @@ TEST(SlurmCli, ParsesSqueueLinesAndArrayTasks) {
   EXPECT_EQ(jobs.at("13_1").reason, "Resources");
   EXPECT_FALSE(SlurmCli::is_final("PENDING"));
   EXPECT_FALSE(SlurmCli::is_final("COMPLETING"));  // its processes may still checkpoint
-  for (const char* s : {"COMPLETED", "FAILED", "TIMEOUT", "CANCELLED", "NODE_FAIL",
-                        "OUT_OF_MEMORY", "PREEMPTED", "BOOT_FAIL", "DEADLINE"})
+  for (const char* s : {"COMPLETED", "FAILED", "TIMEOUT", "CANCELLED", "NODE_FAIL", "OUT_OF_MEMORY",
+                        "PREEMPTED", "BOOT_FAIL", "DEADLINE"})
     EXPECT_TRUE(SlurmCli::is_final(s)) << s;
 }
 
@@ -85,8 +85,8 @@ TEST(SlurmCli, ACommandThatIsMissingOrFailsSaysSo) {
 }
 
 TEST(NodeEventFile, TheReaderTakesCompleteLinesOnly) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("shearcell-node-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("shearcell-node-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = NodeRunFiles::events_path(dir.string(), 1);
   NodeEventWriter writer;
@@ -104,7 +104,8 @@ TEST(NodeEventFile, TheReaderTakesCompleteLinesOnly) {
   EXPECT_TRUE(reader.read_new().empty());
   {
     std::ofstream rest(path, std::ios::app);
-    rest << R"(age":"two"}})" << "\n";
+    rest << R"(age":"two"}})"
+         << "\n";
   }
   events = reader.read_new();
   ASSERT_EQ(events.size(), 1u);
@@ -113,8 +114,8 @@ TEST(NodeEventFile, TheReaderTakesCompleteLinesOnly) {
 }
 
 TEST(NodeRunFiles, TheExitRecordKeepsTheOutcome) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("shearcell-exit-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("shearcell-exit-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   EXPECT_FALSE(NodeRunFiles::read_exit(dir.string(), 1));
   RunOutcome out;

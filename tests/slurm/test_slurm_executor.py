@@ -100,13 +100,21 @@ def test_job_runs_as_a_slurm_job_and_streams_while_it_runs(daemon) -> None:
     assert rec["attempt"] == 1 and rec["slurm_id"].isdigit(), rec
     slurm_states_during_observables = set()
     types = []
+    partial_analysis = None
     for event in job.stream():
         types.append(event.type)
         if event.type == "observables":
             slurm_states_during_observables.add(squeue()[rec["slurm_id"]].state)
+            if event.data.get("stage") == "shear" and partial_analysis is None:
+                try:  # the node's analysis-partial.json, served while the job runs there
+                    partial_analysis = job.analysis()
+                except shearcell.Conflict:
+                    pass
     # Records arrived while Slurm ran the job, not after the end.
     assert "RUNNING" in slurm_states_during_observables, slurm_states_during_observables
     assert types[-1] == "end" and "progress" in types and "log" in types
+    assert partial_analysis is not None, "no analysis while the job ran on the node"
+    assert partial_analysis["partial"] is True and partial_analysis["state"] == "running"
     doc = job.status()
     assert doc["state"] == "succeeded", doc
     assert [s["state"] for s in state_events(job)] == ["queued", "running", "succeeded"]
