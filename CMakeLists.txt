@@ -71,7 +71,8 @@ install(DIRECTORY core/include/shearcell DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.h")
 install(TARGETS shearcell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET shearcelld)
-  install(TARGETS shearcelld RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # shearcell-run-job beside shearcelld: the Slurm executor submits the one beside itself.
+  install(TARGETS shearcelld shearcell-run-job RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 set(SHEARCELL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/shearcell)
 install(EXPORT shearcellTargets NAMESPACE shearcell:: DESTINATION ${SHEARCELL_CMAKE_DIR})
