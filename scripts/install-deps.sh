@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libcpp-httplib-dev nlohmann-json3-dev libhdf5-dev hdf5-tools libgtest-dev
   python3-numpy python3-h5py python3-matplotlib python3-pytest python3-venv
   chromium chromium-driver python3-selenium
+  slurm-wlm munge  # tests/slurm: a single-node Slurm for the Slurm executor's tests
 )
 # npm builds the dashboard (web/); a Node.js that already brings its own npm is kept.
 command -v npm >/dev/null 2>&1 || packages+=(npm)

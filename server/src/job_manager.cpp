@@ -593,6 +593,7 @@ void JobManager::recover(const std::set<std::string>& stored_sweeps) {
   }
   for (auto& resumed : resume) {
     Job* job = resumed.get();
+    if (reattach(*job)) continue;  // still running on the cluster
     JobSpec spec = spec_for(*job);
     spec.resume = true;
     spec.logged_observables = job->events.count("observables");
@@ -613,7 +614,8 @@ void JobManager::recover(const std::set<std::string>& stored_sweeps) {
     DaemonLog::write(LogLevel::info, "job_resumed", {{"job", job->id}});
   }
   for (auto& queued : requeue) {
-    const Job* job = queued.get();
+    Job* job = queued.get();
+    if (reattach(*job)) continue;  // still pending on the cluster
     executor_->submit(spec_for(*job), true);
     DaemonLog::write(LogLevel::info, "job_requeued", {{"job", job->id}});
   }
@@ -717,7 +719,10 @@ void JobManager::on_finished(const std::string& id, const RunOutcome& outcome) {
     }
     case RunOutcome::Kind::cancelled:
     case RunOutcome::Kind::interrupted:
-      transition_locked(*job, JobState::cancelled);
+      // A reason when someone else cancelled it (scancel on the cluster).
+      transition_locked(*job, JobState::cancelled,
+                        outcome.failure ? nlohmann::json{{"reason", outcome.failure->message}}
+                                        : nlohmann::json{});
       break;
   }
 }

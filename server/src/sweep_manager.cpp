@@ -190,7 +190,11 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
     for (const auto& job : created) jobs_.discard(job->id);
     return ApiResult::fail(storage_problem(e.os_error(), e.what()));
   }
+  // The executor may run the sweep's jobs as one unit (a Slurm job array): they are
+  // submitted together when the batch closes.
+  jobs_.begin_batch();
   for (const auto& job : created) jobs_.enqueue(job);
+  jobs_.end_batch();
   {
     std::lock_guard lock(mutex_);
     sweeps_[id] = sweep;
