@@ -134,8 +134,9 @@ def main():
         if doc["state"] != "succeeded":
             sys.exit(f"reproduce_paper: preparation {key} ended {doc['state']}: {doc.get('error')}")
         print(f"prepared {key}: job {job.id} ({time.time() - t0:.0f} s)", flush=True)
-    # The prepared packing's coordination: the last record of its compression.
-    prepared = {key: job.analysis().get("before_shear", {}) for key, job in preps.items()}
+    # The prepared packing's coordination: the last observable record of its compression
+    # (a job that never sheared has no analysis).
+    prepared = {key: (job.observables(follow=False) or [{}])[-1] for key, job in preps.items()}
     sweeps = {}
     for g in geometries:
         for r in readings:
