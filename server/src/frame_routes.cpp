@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <filesystem>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "shearcell/io/stored_frame.h"
@@ -13,10 +14,25 @@
 namespace shearcell::server {
 namespace {
 
+/// The job's boundary type, from its stored scene (a finished job keeps no Scene in memory).
+BoundaryType boundary_of(const Job& job) {
+  nlohmann::json doc;
+  {
+    std::lock_guard lock(job.mutex);
+    doc = job.scene_document_locked();
+  }
+  const auto type = doc.is_object() && doc.contains("boundary") && doc["boundary"].is_object()
+                        ? doc["boundary"].value("type", "")
+                        : std::string();
+  for (const BoundaryType t : {BoundaryType::walls, BoundaryType::lees_edwards})
+    if (type == to_string(t)) return t;
+  return BoundaryType::periodic;
+}
+
 nlohmann::json frame_json(const Job& job, const io::StoredFrame& f) {
   const DiscState& d = f.snapshot.discs;
   const CellState& c = f.snapshot.cell;
-  const BoundaryType boundary = job.scene.boundary.type;
+  const BoundaryType boundary = boundary_of(job);
   const bool walls = boundary == BoundaryType::walls;
   nlohmann::json position = nlohmann::json::array();
   for (std::size_t i = 0; i < d.size(); ++i) position.push_back({d.x[i], d.y[i]});

@@ -141,7 +141,13 @@ def case_restart():
           and isinstance(summary["warnings"], list), "summary has the run diagnostics")
     check("shortest mode" in full.stderr and summary["info"]["time_step_mode"] in
           ("normal", "tangential", "rolling", "damping"), "start line names the governing mode")
-    for stop in (20000, 48000):  # in the compression, then mid-shear with springs
+    # Stop once in the compression and once mid-shear (with springs), at steps taken from
+    # the full run, so that a change of the time step does not move them out of place.
+    with h5py.File(os.path.join(work, "full.h5"), "r") as f:
+        stage = f["observables/stage_index/value"][:]
+        steps = f["observables/stage_index/step"][:]
+    shear_start, end = int(steps[stage == stage.max()][0]), int(steps[-1])
+    for stop in (shear_start // 2, (shear_start + end) // 2):
         out = f"split{stop}.h5"
         a = run("run", SCENE, "--out", out, "--stop-after-steps", str(stop))
         check(a.returncode == 130, f"stopped run exits 130 (got {a.returncode})")
@@ -177,7 +183,8 @@ def case_restart():
                       f"final checkpoint resumed at {stop}")
     # A checkpoint without the analysis group (written before it existed) still resumes;
     # then the force distributions cover the part after it only.
-    a = run("run", SCENE, "--out", "old.h5", "--stop-after-steps", "48000")
+    a = run("run", SCENE, "--out", "old.h5", "--stop-after-steps",
+            str((shear_start + end) // 2))
     check(a.returncode == 130, "stopped run for the old-checkpoint resume")
     stopped = json.loads(a.stdout)
     with h5py.File(os.path.join(work, "old.h5.ckpt"), "a") as f:
