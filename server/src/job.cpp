@@ -3,6 +3,8 @@
 #include <chrono>
 #include <filesystem>
 
+#include "shearcell/json/scene_codec.h"
+
 namespace shearcell::server {
 namespace {
 double now_unix() {
@@ -57,6 +59,15 @@ nlohmann::json Job::scene_document_locked() const {
   if (!DurableFile::read((std::filesystem::path(dir) / "scene.json").string(), text)) return {};
   auto doc = nlohmann::json::parse(text, nullptr, false);
   return doc.is_discarded() ? nlohmann::json() : doc;
+}
+
+bool Job::load_scene_locked() {
+  if (scene_doc.is_null()) scene_doc = scene_document_locked();
+  json::ParsedScene parsed = json::parse_scene(scene_doc);
+  if (!parsed.scene) return false;
+  scene = std::move(*parsed.scene);
+  if (!packing_path.empty()) scene.particles.from_file = packing_path;
+  return true;
 }
 
 nlohmann::json Job::scene_name() const {

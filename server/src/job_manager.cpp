@@ -559,11 +559,7 @@ void JobManager::recover(const std::set<std::string>& stored_sweeps) {
     }
     std::lock_guard lock(job->mutex);
     if (!is_terminal(job->state)) {
-      json::ParsedScene parsed = json::parse_scene(job->scene_doc);
-      if (parsed.scene) {
-        job->scene = std::move(*parsed.scene);
-        if (!job->packing_path.empty()) job->scene.particles.from_file = job->packing_path;
-      } else {
+      if (!job->load_scene_locked()) {
         job->error = {{"kind", "interrupted"},
                       {"message", "the stored scene no longer parses after the restart"}};
         transition_locked(*job, JobState::failed, {{"error", job->error}});

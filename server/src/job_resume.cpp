@@ -42,6 +42,10 @@ ApiResult JobManager::resume(const std::string& id) {
           Problem::make(409, "job-not-resumable",
                         "job " + id + " is " + to_string(previous) +
                             "; only failed or cancelled jobs resume (cancel it first)"));
+    // A finished job released its scene (Job::release_finished_locked): read it again.
+    if (!job->load_scene_locked())
+      return ApiResult::fail(Problem::make(
+          409, "job-not-resumable", "job " + id + ": its stored scene.json no longer parses"));
     JobSpec spec = spec_for(*job);
     spec.resume = true;
     spec.logged_observables = job->events.count("observables");

@@ -65,6 +65,9 @@ class Job {
   nlohmann::json summary_locked() const;
   /// The scene as submitted: the copy in memory, or scene.json (null if unreadable).
   nlohmann::json scene_document_locked() const;
+  /// Parses the stored scene into scene (with the resolved packing path) when it was
+  /// released; false when it no longer parses.
+  bool load_scene_locked();
   /// What status.json holds (caller holds mutex).
   nlohmann::json status_locked() const;
   /// The API view; full adds the scene and the summary (caller must not hold mutex).
