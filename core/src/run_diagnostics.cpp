@@ -1,4 +1,5 @@
 #include "run_diagnostics.h"
+#include "message_number.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +10,7 @@ namespace shearcell {
 namespace {
 
 std::string number(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
+  return message_number(v, 3);
 }
 
 }  // namespace

@@ -16,8 +16,10 @@
 #include "cell_geometry.h"
 #include "force_pass.h"
 #include "measurement.h"
+#include "message_number.h"
 #include "neighbor_list.h"
 #include "packing_generator.h"
+#include "protocol_constants.h"
 #include "random_stream.h"
 #include "run_diagnostics.h"
 #include "time_step.h"
@@ -28,9 +30,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Compression closes the box (or lowers the top wall) at this strain rate in units of
-/// 1/t_c, slow enough to stay near equilibrium, fast enough to take ~1e4 steps.
-constexpr double kCompressionRatePerContactTime = 1e-3;
 /// How often (in steps) the stop criteria of compress and relax are evaluated.
 constexpr std::int64_t kCriteriaEvery = 50;
 /// Compression heats the packing (the cell does work on it); a background drag with this
@@ -40,14 +39,9 @@ constexpr double kCompressionDragContactTimes = 10;
 constexpr std::int32_t kConsecutiveChecks = 4;
 /// Relative pressure tolerance of a compress stage whose `until` names none.
 constexpr double kDefaultPressureTolerance = 0.05;
-/// Default output interval when the scene gives none.
-constexpr double kDefaultObservablesSteps = 1000;
 
 std::string format_double(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
+  return message_number(v);
 }
 
 }  // namespace

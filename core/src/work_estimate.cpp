@@ -4,24 +4,20 @@
 #include <cmath>
 #include <sstream>
 
+#include "message_number.h"
+#include "protocol_constants.h"
 #include "time_step.h"
 
 namespace shearcell {
 namespace {
 
-// The engine's compression rate (simulation.cpp) and its fallback for relax stages,
-// which end on criteria.
-constexpr double kCompressionRatePerContactTime = 1e-3;
+// The fallback for relax stages, which end on criteria.
 constexpr double kRelaxStepsWhenOpen = 10000;
-constexpr double kDefaultObservablesSteps = 1000;
 // Bytes per record: one observables event line (NDJSON) and its HDF5 row.
 constexpr double kObservableRecordBytes = 1500;
 
 std::string number(double x) {
-  std::ostringstream s;
-  s.precision(3);
-  s << x;
-  return s.str();
+  return message_number(x, 3);
 }
 
 // The scene's smallest and largest discs, as the time step needs them.
