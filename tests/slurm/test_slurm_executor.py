@@ -95,7 +95,9 @@ def test_job_runs_as_a_slurm_job_and_streams_while_it_runs(daemon) -> None:
     info = c.service_info()
     assert info["executor"] == "slurm"
     assert info["slurm"]["partition"] == "debug" and info["slurm"]["shared_dir"] == str(daemon.data_dir)
-    job = c.submit(long_scene(strain=0.15))
+    # Long enough that the node writes its partial analysis (every 5 s) during the shear
+    # even on a quiet machine, where a short job could end before the first snapshot.
+    job = c.submit(long_scene(strain=0.6))
     rec = record(daemon, job.id)
     assert rec["attempt"] == 1 and rec["slurm_id"].isdigit(), rec
     slurm_states_during_observables = set()
@@ -107,7 +109,9 @@ def test_job_runs_as_a_slurm_job_and_streams_while_it_runs(daemon) -> None:
             slurm_states_during_observables.add(squeue()[rec["slurm_id"]].state)
             if event.data.get("stage") == "shear" and partial_analysis is None:
                 try:  # the node's analysis-partial.json, served while the job runs there
-                    partial_analysis = job.analysis()
+                    got = job.analysis()
+                    if got.get("partial"):  # else the first snapshot is not written yet
+                        partial_analysis = got
                 except shearcell.Conflict:
                     pass
     # Records arrived while Slurm ran the job, not after the end.
