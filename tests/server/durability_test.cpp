@@ -87,7 +87,7 @@ TEST_F(Durability, ResumedJobHasTheAnalysisOfTheUninterruptedRun) {
   for (int i = 0; i < 600; ++i) {
     const json j = get_json("/v1/jobs/" + running);
     if (j["progress"].is_object() && j["progress"].value("stage", "") == "shear" &&
-        j["progress"].value("strain", 0.0) > 0.3)
+        j["progress"].value("strain", 0.0) > 2.7)
       break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -115,8 +115,13 @@ TEST_F(Durability, ResumedJobHasTheAnalysisOfTheUninterruptedRun) {
   json a = get_json("/v1/jobs/" + running + "/analysis");
   json b = get_json("/v1/jobs/" + reference + "/analysis");
   ASSERT_TRUE(a.is_object() && b.is_object());
-  EXPECT_GT(b["distributions"]["normal_force"]["records"].get<std::int64_t>(), steps_before);
-  EXPECT_GT(b["velocity_profile"]["frames"].get<std::int64_t>(), at.frames_written);
+  // The distributions and the profile cover the critical-state window, which the detector
+  // ends at the last record; stopped at strain 2.7 of 3, the window of this scene (from
+  // about 2.3) holds both sides of the checkpoint.
+  ASSERT_LT(b["critical_state"]["strain_begin"].get<double>(), at.strain)
+      << "the critical state starts after the interruption: nothing here tests the restore";
+  EXPECT_GT(b["distributions"]["normal_force"]["records"].get<std::int64_t>(), 0);
+  EXPECT_GT(b["velocity_profile"]["frames"].get<std::int64_t>(), 0);
   // Exactly equal (the engine is deterministic and the state restored bit for bit).
   EXPECT_EQ(a["distributions"], b["distributions"]);
   EXPECT_EQ(a["velocity_profile"], b["velocity_profile"]);
