@@ -50,7 +50,7 @@ def plot_mu0(table, out):
     ax.set_yticks(range(len(names)), names)
     ax.invert_yaxis()
     ax.set_xlabel("mu* over strain 0.3-1 (error bars: 3 standard errors)")
-    ax.set_title("What sets mu*(mu_c = 0): one setting changed at a time (256 discs)")
+    ax.set_title("What sets mu*(mu_c = 0): one setting changed at a time (256 discs unless named)")
     ax.legend(loc="lower right")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
