@@ -83,18 +83,33 @@ TEST_F(Durability, ResumedJobHasTheAnalysisOfTheUninterruptedRun) {
   scene["output"]["frames_every"] = {{"strain", 0.05}};
   scene["output"]["checkpoint_every"] = {{"strain", 0.02}};
   start();
+  // The uninterrupted run first: where its critical-state window begins says where to stop.
+  const std::string reference = submit(scene);
+  ASSERT_EQ(wait_for(reference, {"succeeded", "failed"}, 120)["state"], "succeeded");
+  json b = get_json("/v1/jobs/" + reference + "/analysis");
+  ASSERT_TRUE(b.is_object() && b["critical_state"].is_object()) << b.dump().substr(0, 300);
+  const double window_begin = b["critical_state"]["strain_begin"].get<double>();
+  ASSERT_LT(window_begin, 2.8) << "the window must leave room to stop inside it";
+  // Stop just inside the window, watching the records (one per 0.01 strain) rather than
+  // the progress (every 0.5 s, coarser than the window on a quiet machine).
+  const double stop_at = window_begin + 0.05;
   const std::string running = submit(scene);
-  for (int i = 0; i < 600; ++i) {
-    const json j = get_json("/v1/jobs/" + running);
-    if (j["progress"].is_object() && j["progress"].value("stage", "") == "shear" &&
-        j["progress"].value("strain", 0.0) > 2.7)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::int64_t after = 0;
+  for (bool reached = false; !reached;) {
+    const json page =
+        get_json("/v1/jobs/" + running + "/observables?after=" + std::to_string(after) +
+                 "&limit=1000&wait=5");
+    ASSERT_TRUE(page.is_object() && page.contains("items")) << page.dump().substr(0, 300);
+    for (const auto& item : page["items"])
+      if (item["data"].value("stage", "") == "shear" && item["data"].value("strain", 0.0) > stop_at)
+        reached = true;
+    after = page["next"].get<std::int64_t>();
+    ASSERT_FALSE(page.value("done", false) && !reached) << "the job ended before the stop";
   }
   service->stop();
   const std::string checkpoint = data_dir + "/jobs/" + running + "/checkpoint.h5";
   ASSERT_EQ(read_json_file(data_dir + "/jobs/" + running + "/status.json")["state"], "running")
-      << "the job ended before the stop: make its shear longer";
+      << "the job ended before the stop";
   // Interrupted mid-shear: frames and force histograms on both sides of the checkpoint.
   const RunCursor at = io::read_checkpoint(checkpoint).cursor;
   const auto forces = io::read_checkpoint_contact_forces(checkpoint);
@@ -109,16 +124,11 @@ TEST_F(Durability, ResumedJobHasTheAnalysisOfTheUninterruptedRun) {
   const json resumed = wait_for(running, {"succeeded", "failed"}, 120);
   ASSERT_EQ(resumed["state"], "succeeded") << resumed["error"].dump();
   EXPECT_EQ(resumed["resumes"], 1);
-  const std::string reference = submit(scene);
-  ASSERT_EQ(wait_for(reference, {"succeeded", "failed"}, 120)["state"], "succeeded");
-
   json a = get_json("/v1/jobs/" + running + "/analysis");
-  json b = get_json("/v1/jobs/" + reference + "/analysis");
-  ASSERT_TRUE(a.is_object() && b.is_object());
+  ASSERT_TRUE(a.is_object());
   // The distributions and the profile cover the critical-state window, which the detector
-  // ends at the last record; stopped at strain 2.7 of 3, the window of this scene (from
-  // about 2.3) holds both sides of the checkpoint.
-  ASSERT_LT(b["critical_state"]["strain_begin"].get<double>(), at.strain)
+  // ends at the last record; stopped inside the window, it holds both sides of the checkpoint.
+  ASSERT_LT(window_begin, at.strain)
       << "the critical state starts after the interruption: nothing here tests the restore";
   EXPECT_GT(b["distributions"]["normal_force"]["records"].get<std::int64_t>(), 0);
   EXPECT_GT(b["velocity_profile"]["frames"].get<std::int64_t>(), 0);
