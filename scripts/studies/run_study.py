@@ -3,6 +3,9 @@
 
   mu0       what sets mu*(mu_c = 0): one setting of the model changed at a time
   readings  mu*(mu_c) for each reading of the rotation threshold (physics.md "Readings")
+  speed     what accuracy each knob buys and costs on the paper's scene (1024 discs,
+            Lees-Edwards and walls, mu_c = 0 and 0.5): dt_fraction, stiffness level,
+            inertial number I and disc count N, one at a time (docs/speed-accuracy.md)
 
 Each variant is a scene derived from the base (the paper's parameters, 256 discs,
 Lees-Edwards under sigma_conf = 1, I = 1e-3, sheared to strain 1, no rotation threshold,
@@ -128,6 +131,44 @@ READING_MU_C = {"default": [0.05, 0.1, 0.2, 0.5, 2], "magnitude_of_sum": [0.05, 
                 "omega_only": [0.05, 0.1, 0.2, 0.5, 2], "sliding_only": [0.1, 0.5],
                 "lever_R_ij": [0.1, 0.5], "torque_only": [0.1, 0.5]}
 
+def stiffness_level(factor):
+    """Every stiffness x factor, every damping scaled so that each mode keeps its damping
+    ratio at the same pressure: the Hertz normal mode's frequency goes as factor^(1/3)
+    (its overlap as factor^(-2/3)), the linear tangential and rolling modes' as
+    factor^(1/2). So only the overlap level changes, not the restitution."""
+    def change(scene):
+        for block, power in (("normal", 1 / 3), ("tangential", 0.5), ("rolling", 0.5)):
+            if block in scene["contact"]:
+                scene["contact"][block]["stiffness"] *= factor
+                scene["contact"][block]["damping"] *= factor ** power
+    return change
+
+
+# The speed study: four base scenes (boundary x mu_c) at the paper's 1024 discs, each
+# varied one knob at a time. Knob values in cost order; the base is dt 0.02, k x1, I 1e-3.
+SPEED_BASES = {f"{bc}_mu{mu_c:g}": both(setter(["particles", "count"], 1024),
+                                        walls() if bc == "walls" else (lambda s: None),
+                                        threshold(mu_c) if mu_c else (lambda s: None))
+               for bc in ("le", "walls") for mu_c in (0.5, 0)}
+SPEED_KNOBS = {
+    "dt": ("dt_fraction", [0.1, 0.05, 0.01, 0.005],
+           lambda v: setter(["integration", "dt_fraction"], v)),
+    "k": ("stiffness x", [0.01, 0.1, 10], stiffness_level),
+    "I": ("I", [1e-2, 3e-3, 3e-4, 1e-4], lambda v: setter(["protocol", 1, "inertial_number"], v)),
+    "N": ("N", [256, 4096], lambda v: setter(["particles", "count"], v)),
+}
+
+
+def speed_variants():
+    out = {}
+    for base, make in SPEED_BASES.items():
+        out[f"{base}_base"] = (f"{base}: dt_fraction 0.02, stiffness x1, I 1e-3, N 1024", make)
+        for knob, (label, values, change) in SPEED_KNOBS.items():
+            for v in values:
+                out[f"{base}_{knob}{v:g}"] = (f"{base}: {label} {v:g}", both(make, change(v)))
+    return out
+
+
 # study -> variant name -> (what changed, change)
 STUDIES = {"mu0": {
     "base": ("the paper's parameters (reference)", lambda s: None),
@@ -164,7 +205,7 @@ STUDIES = {"mu0": {
                                        both(threshold(0.5, reset="omega_only"),
                                             setter(["integration", "dt_fraction"], fraction)))
     for fraction in (0.005, 0.05)
-}}
+}, "speed": speed_variants()}
 
 
 def profile_line(f, steps_after):
