@@ -9,6 +9,11 @@ goes to OUT/reproduction.csv, the fits over the seeds to OUT/fits.csv; the elaps
 is printed. Nothing is computed here that the service did not report, except the mean
 over seeds and the fit of those means (the same model as the service's sweep fit).
 
+Resumable, so that the study can run in parts over several sessions: a (geometry, reading,
+seed, mu_c) already in OUT/reproduction.csv with a succeeded job is not run again; new rows
+are added as each sweep ends, and the fits are recomputed from the whole table. q/p against
+strain (every record of the shear, the transient and its peak) goes to OUT/q_over_p_strain.csv.
+
   /usr/bin/python3 scripts/studies/reproduce_paper.py --url http://127.0.0.1:8080 \
       --discs 1024 --seeds 1,2,3 --out docs/data/reproduction
 """
@@ -41,7 +46,7 @@ BOUNDARY = {"lees_edwards": {"type": "lees_edwards", "confining_pressure": 1.0},
             "walls": {"type": "walls", "confining_pressure": 1.0}}
 
 
-def preparation(geometry, discs, seed):
+def preparation(geometry, discs, seed, dt_fraction):
     until = {"kinetic_energy_per_disc": 1.0e-8}
     if geometry == "lees_edwards":
         until["pressure_tolerance"] = 0.01
@@ -54,12 +59,12 @@ def preparation(geometry, discs, seed):
         "contact": {"normal": CONTACT["normal"]},
         "boundary": BOUNDARY[geometry],
         "protocol": [{"stage": "compress", "until": until}],
-        "integration": {"dt_fraction": 0.02, "max_overlap": 0.5},
+        "integration": {"dt_fraction": dt_fraction, "max_overlap": 0.5},
         "output": {"observables_every": {"steps": 5000}},
     }
 
 
-def shear_scene(prep_id, geometry, strain, reading):
+def shear_scene(prep_id, geometry, strain, reading, dt_fraction):
     contact = copy.deepcopy(CONTACT)
     contact["rotation_threshold"] = {"mu_c": 0.0, **READINGS[reading]}
     boundary = dict(BOUNDARY[geometry])
@@ -71,7 +76,7 @@ def shear_scene(prep_id, geometry, strain, reading):
         "contact": contact,
         "boundary": boundary,
         "protocol": [{"stage": "shear", "inertial_number": 1.0e-3, "strain": strain}],
-        "integration": {"dt_fraction": 0.02, "max_overlap": 0.5},
+        "integration": {"dt_fraction": dt_fraction, "max_overlap": 0.5},
         "output": {"observables_every": {"strain": 0.004}, "frames_every": {"strain": 0.1},
                    "fields": ["position", "velocity", "angular_velocity", "contacts"]},
     }
@@ -101,6 +106,39 @@ def saturating_fit(x, y, err):
     return {"A": a, "B": b, "C": c, "chi2_reduced": chi2 / max(1, len(x) - 3)}
 
 
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def row_key(row):
+    """What identifies one sheared run across parts of the study."""
+    return (row["geometry"], row["reading"], int(row["seed"]), float(row["mu_c"]),
+            int(row.get("discs") or 1024), float(row.get("dt_fraction") or 0.02))
+
+
+def read_rows(path):
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def write_rows(path, rows):
+    if not rows:
+        return
+    fields = []
+    for row in rows:
+        fields += [k for k in row if k not in fields]
+    with open(path + ".tmp", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    os.replace(path + ".tmp", path)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--url", default=os.environ.get("SHEARCELL_URL", "http://127.0.0.1:8080"))
@@ -111,6 +149,8 @@ def main():
     ap.add_argument("--readings", default="default")
     ap.add_argument("--strain", type=float, default=1.0)
     ap.add_argument("--out", default="docs/data/reproduction")
+    ap.add_argument("--dt-fraction", type=float, default=0.02,
+                    help="integration.dt_fraction of every job (docs/speed-accuracy.md)")
     args = ap.parse_args()
     seeds = [int(s) for s in args.seeds.split(",") if s]
     values = [float(v) for v in args.values.split(",") if v]
@@ -123,12 +163,24 @@ def main():
         if r not in READINGS:
             sys.exit(f"reproduce_paper: unknown reading {r!r} ({', '.join(READINGS)})")
     os.makedirs(args.out, exist_ok=True)
+    table_path = os.path.join(args.out, "reproduction.csv")
+    curve_path = os.path.join(args.out, "q_over_p_strain.csv")
+    rows = read_rows(table_path)
+    curves = read_rows(curve_path)
+    done = {row_key(r) for r in rows if r.get("state") == "succeeded"}
+    # A row that did not succeed is run again; its old row goes.
+    rows = [r for r in rows if row_key(r) in done]
+    todo = {(g, r, s): [v for v in values if (g, r, s, v, args.discs, args.dt_fraction) not in done]
+            for g in geometries for r in readings for s in seeds}
+    todo = {k: v for k, v in todo.items() if v}
+    if not todo:
+        print(f"reproduce_paper: every requested run is already in {table_path}")
     client = Client(args.url)
     t0 = time.time()
     preps = {}
-    for g in geometries:
-        for s in seeds:
-            preps[(g, s)] = client.submit(preparation(g, args.discs, s), tags={"study": "reproduction"})
+    for g, s in sorted({(g, s) for g, _, s in todo}):
+        preps[(g, s)] = client.submit(preparation(g, args.discs, s, args.dt_fraction),
+                                      tags={"study": "reproduction"})
     for key, job in preps.items():
         doc = job.wait()
         if doc["state"] != "succeeded":
@@ -138,19 +190,18 @@ def main():
     # (a job that never sheared has no analysis).
     prepared = {key: (job.observables(follow=False) or [{}])[-1] for key, job in preps.items()}
     sweeps = {}
-    for g in geometries:
-        for r in readings:
-            for s in seeds:
-                sweeps[(g, r, s)] = client.sweep(shear_scene(preps[(g, s)].id, g, args.strain, r),
-                                                 "/contact/rotation_threshold/mu_c", values,
-                                                 seeds=[s], fit="saturating_exponential")
-    rows = []
+    for (g, r, s), todo_values in todo.items():
+        sweeps[(g, r, s)] = client.sweep(
+            shear_scene(preps[(g, s)].id, g, args.strain, r, args.dt_fraction),
+            "/contact/rotation_threshold/mu_c", todo_values, seeds=[s],
+            fit="saturating_exponential")
     for (g, r, s), sweep in sweeps.items():
         doc = sweep.wait(progress=False)
         for entry in doc["jobs"]:
             job = client.job(entry["job_id"])
             analysis = job.analysis()
             out = {"geometry": g, "reading": r, "seed": s, "mu_c": entry["value"],
+                   "discs": args.discs, "dt_fraction": args.dt_fraction,
                    "job_id": entry["job_id"], "state": job.status()["state"],
                    "reached": analysis["critical_state"]["reached"],
                    "window": f"{analysis['critical_state']['strain_begin']}-{analysis['critical_state']['strain_end']}",
@@ -165,23 +216,43 @@ def main():
                 out[q] = e["mean"] if e else None
                 out[q + "_err"] = e["error"] if e else None
             rows.append(out)
-        print(f"swept {g} {r} seed {s} ({time.time() - t0:.0f} s)", flush=True)
-    with open(os.path.join(args.out, "reproduction.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+            curves = [c for c in curves if row_key(c) != row_key(out)]
+            for record in job.observables(follow=False):
+                d = record.get("data", record)
+                if d.get("stage") == "shear":
+                    curves.append({"geometry": g, "reading": r, "seed": s, "mu_c": entry["value"],
+                                   "discs": args.discs, "dt_fraction": args.dt_fraction,
+                                   "strain": d.get("strain"), "q_over_p": d.get("q_over_p"),
+                                   "mu_star": d.get("mu_star")})
+        # Written after every sweep: a study stopped half-way keeps what it ran.
+        write_rows(table_path, rows)
+        write_rows(curve_path, curves)
+        print(f"swept {g} {r} seed {s}: {len(doc['jobs'])} jobs ({time.time() - t0:.0f} s)", flush=True)
+    if not rows:
+        return 0
+    # The fits are of this part's disc count and time step only.
+    rows = [row for row in rows if int(row.get("discs") or 1024) == args.discs
+            and float(row.get("dt_fraction") or 0.02) == args.dt_fraction]
+    values = sorted({float(row["mu_c"]) for row in rows})
+    geometries = sorted({row["geometry"] for row in rows})
+    readings = sorted({row["reading"] for row in rows})
+    rows = [{**row, "mu_c": float(row["mu_c"]),
+             "mu_star": number(row.get("mu_star")), "mu_star_err": number(row.get("mu_star_err"))}
+            for row in rows]
     fits = []
     for g in geometries:
         for r in readings:
             xs, ys, es = [], [], []
             for v in values:
                 mus = [row["mu_star"] for row in rows
-                       if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v and row["mu_star"] is not None]
+                       if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v
+                       and not math.isnan(row["mu_star"])]
                 if not mus:
                     continue
                 mean = sum(mus) / len(mus)
                 errs = [row["mu_star_err"] for row in rows
-                        if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v and row["mu_star_err"]]
+                        if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v
+                        and row["mu_star_err"] > 0]
                 spread = (math.sqrt(sum((m - mean) ** 2 for m in mus) / (len(mus) - 1)) / math.sqrt(len(mus))
                           if len(mus) > 1 else 0.0)
                 within = math.sqrt(sum(e * e for e in errs)) / len(errs) if errs else 0.0
@@ -192,11 +263,10 @@ def main():
             fits.append({"geometry": g, "reading": r, "points": len(xs),
                          **(fit or {"A": None, "B": None, "C": None, "chi2_reduced": None})})
             print(f"fit {g} {r}: {fit}", flush=True)
-    with open(os.path.join(args.out, "fits.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(fits[0]))
-        w.writeheader()
-        w.writerows(fits)
-    print(f"reproduce_paper: {len(rows)} sheared jobs, {len(preps)} preparations, "
+    write_rows(os.path.join(args.out, "fits.csv"),
+               [{"discs": args.discs, "dt_fraction": args.dt_fraction, **f} for f in fits])
+    print(f"reproduce_paper: {sum(len(v) for v in todo.values())} sheared jobs run now "
+          f"({len(rows)} in the table), {len(preps)} preparations, "
           f"{time.time() - t0:.0f} s wall; tables in {args.out}")
     return 0
 

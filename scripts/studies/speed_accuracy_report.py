@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""The speed-accuracy study's figure and tables, from docs/data/speed/speed.csv.
+
+  /usr/bin/python3 scripts/studies/speed_accuracy_report.py --data docs/data --out docs/figures
+  /usr/bin/python3 scripts/studies/speed_accuracy_report.py --markdown   # docs/speed-accuracy.md
+
+Each row of the table is one run of `run_study.py speed` (one knob changed from one of the
+four bases). A knob's reference is its most accurate run in the table: the smallest
+dt_fraction, the stiffest contacts, the smallest I, the most discs (the base when nothing
+better has run yet). For each run and each of mu*, z, a and the solid fraction this prints
+the relative difference from the reference and that difference in units of the combined
+error bar (the table's errors are 3 standard errors; a |z| below 1 is within the noise).
+The cost is the run's wall seconds and its particle-steps. The figure draws the relative
+error of mu* against the cost, one panel per base, one line per knob.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+QUANTITIES = [("mu_star_bulk", "mu*"), ("coordination", "z"), ("anisotropy", "a"),
+              ("solid_fraction_bulk", "solid fraction")]
+# knob -> (how its value is written in the variant name, which value is most accurate)
+KNOBS = {"dt": min, "k": max, "I": min, "N": max}
+BASE_VALUE = {"dt": 0.02, "k": 1.0, "I": 1e-3, "N": 1024}
+KNOB_LABEL = {"dt": "dt_fraction", "k": "stiffness factor", "I": "inertial number I",
+              "N": "disc count N"}
+
+
+def number(row, key):
+    try:
+        return float(row.get(key, "nan"))
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def parse(variant):
+    """'le_mu0.5_dt0.05' -> ('le_mu0.5', 'dt', 0.05); the base -> (base, None, None)."""
+    head, _, tail = variant.rpartition("_")
+    if tail == "base":
+        return head, None, None
+    for knob in KNOBS:
+        if tail.startswith(knob):
+            try:
+                return head, knob, float(tail[len(knob):])
+            except ValueError:
+                pass
+    return None, None, None
+
+
+def load(path):
+    with open(path) as f:
+        table = [r for r in csv.DictReader(f)]
+    runs = {}
+    for r in table:
+        base, knob, value = parse(r["variant"])
+        if base is None:
+            continue
+        runs.setdefault(base, []).append((knob, value, r))
+    return runs
+
+
+def series(base_runs, knob):
+    """The runs of one knob with the base placed at its value, sorted by value; only
+    succeeded runs carry numbers (a failed one is kept so the table shows it)."""
+    out = [(value, r) for k, value, r in base_runs if k == knob]
+    out += [(BASE_VALUE[knob], r) for k, _, r in base_runs if k is None]
+    return sorted(out, key=lambda t: t[0])
+
+
+def compare(row, ref):
+    out = {}
+    for key, _ in QUANTITIES:
+        x, xr = number(row, key), number(ref, key)
+        e, er = number(row, key + "_err"), number(ref, key + "_err")
+        rel = (x - xr) / abs(xr) if xr else math.nan
+        z = (x - xr) / math.hypot(e, er) if math.hypot(e, er) > 0 else math.nan
+        out[key] = (x, e, rel, z)
+    return out
+
+
+def cost(row):
+    return number(row, "wall_seconds"), number(row, "steps")
+
+
+def markdown(runs):
+    lines = []
+    for base in sorted(runs):
+        lines.append(f"### {base}\n")
+        for knob, best in KNOBS.items():
+            s = series(runs[base], knob)
+            good = [(v, r) for v, r in s if r["status"] == "succeeded"]
+            if len(good) < 2:
+                continue
+            ref_value = best(v for v, _ in good)
+            ref = next(r for v, r in good if v == ref_value)
+            lines.append(f"{KNOB_LABEL[knob]} (reference {ref_value:g}):\n")
+            head = "| value | status | wall s | steps |" + "".join(
+                f" {label} | Δ{label} (rel, z) |" for _, label in QUANTITIES)
+            lines.append(head)
+            lines.append("|" + "---|" * (4 + 2 * len(QUANTITIES)))
+            for v, r in s:
+                wall, steps = cost(r)
+                cells = [f"{v:g}", r["status"], f"{wall:.0f}", f"{steps:.3g}"]
+                if r["status"] == "succeeded":
+                    for key, _ in QUANTITIES:
+                        x, e, rel, z = compare(r, ref)[key]
+                        cells.append(f"{x:.4g} ± {e:.2g}")
+                        cells.append("ref" if r is ref else f"{rel:+.1%}, {z:+.1f}")
+                else:
+                    cells += ["", ""] * len(QUANTITIES)
+                lines.append("| " + " | ".join(cells) + " |")
+            lines.append("")
+    return "\n".join(lines)
+
+
+def plot(runs, out):
+    bases = sorted(runs)
+    fig, axes = plt.subplots(1, len(bases), figsize=(4.2 * len(bases), 4.2), squeeze=False,
+                             sharey=True)
+    for ax, base in zip(axes[0], bases):
+        for n, (knob, best) in enumerate(KNOBS.items()):
+            good = [(v, r) for v, r in series(runs[base], knob) if r["status"] == "succeeded"]
+            if len(good) < 2:
+                continue
+            ref_value = best(v for v, _ in good)
+            ref = next(r for v, r in good if v == ref_value)
+            pts = [(cost(r)[0], abs(compare(r, ref)["mu_star_bulk"][2]),
+                    abs(compare(r, ref)["mu_star_bulk"][3]), v)
+                   for v, r in good if r is not ref]
+            if not pts:
+                continue
+            pts.sort()
+            color = f"C{n}"
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "-", color=color,
+                    label=f"{KNOB_LABEL[knob]} (ref {ref_value:g})")
+            for wall, rel, z, v in pts:
+                # Filled: beyond the noise (|z| > 1); open: within the error bars.
+                ax.plot(wall, rel, "o", color=color, mfc=color if z > 1 else "white")
+                ax.annotate(f"{v:g}", (wall, rel), textcoords="offset points", xytext=(3, 3),
+                            fontsize=7)
+            noise = number(ref, "mu_star_bulk_err") / abs(number(ref, "mu_star_bulk"))
+            ax.axhline(noise, color=color, ls=":", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_title(base)
+        ax.set_xlabel("wall seconds of the run (one core)")
+    axes[0][0].set_ylabel("|mu* - mu*_ref| / mu*_ref (open: within error bars;\n"
+                          "dotted: the reference's own error bar)")
+    axes[0][-1].legend(fontsize=7, loc="lower right")
+    fig.suptitle("Speed against accuracy on the paper's scene (1024 discs unless N varies)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", default="docs/data")
+    ap.add_argument("--out", default="docs/figures")
+    ap.add_argument("--markdown", action="store_true", help="print the tables instead")
+    args = ap.parse_args()
+    path = os.path.join(args.data, "speed", "speed.csv")
+    if not os.path.exists(path):
+        print(f"speed_accuracy_report: no table at {path}; run "
+              "scripts/studies/run_study.py speed first", file=sys.stderr)
+        return 1
+    runs = load(path)
+    if args.markdown:
+        print(markdown(runs))
+        return 0
+    os.makedirs(args.out, exist_ok=True)
+    target = os.path.join(args.out, "speed_accuracy.png")
+    plot(runs, target)
+    print(f"speed_accuracy_report: wrote {target}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
