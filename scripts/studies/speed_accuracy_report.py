@@ -10,7 +10,8 @@ dt_fraction, the stiffest contacts, the smallest I, the most discs (the base whe
 better has run yet). For each run and each of mu*, z, a and the solid fraction this prints
 the relative difference from the reference and that difference in units of the combined
 error bar (the table's errors are 3 standard errors; a |z| below 1 is within the noise).
-The cost is the run's wall seconds and its particle-steps. The figure draws the relative
+The cost is the run's wall seconds and its particle-steps (steps x discs, what the figure
+uses: wall times on a shared machine are noisy). The figure draws the relative
 error of mu* against the cost, one panel per base, one line per knob.
 """
 import argparse
@@ -86,7 +87,11 @@ def compare(row, ref):
 
 
 def cost(row):
-    return number(row, "wall_seconds"), number(row, "steps")
+    """Wall seconds (noisy on a shared machine) and particle-steps (deterministic): the
+    steps of the whole run (compression and shear) times its disc count."""
+    _, knob, value = parse(row["variant"])
+    discs = value if knob == "N" else BASE_VALUE["N"]
+    return number(row, "wall_seconds"), number(row, "steps") * discs
 
 
 def markdown(runs):
@@ -101,7 +106,7 @@ def markdown(runs):
             ref_value = best(v for v, _ in good)
             ref = next(r for v, r in good if v == ref_value)
             lines.append(f"{KNOB_LABEL[knob]} (reference {ref_value:g}):\n")
-            head = "| value | status | wall s | steps |" + "".join(
+            head = "| value | status | wall s | particle-steps |" + "".join(
                 f" {label} | Δ{label} (rel, z) |" for _, label in QUANTITIES)
             lines.append(head)
             lines.append("|" + "---|" * (4 + 2 * len(QUANTITIES)))
@@ -122,16 +127,20 @@ def markdown(runs):
 
 def plot(runs, out):
     bases = sorted(runs)
-    fig, axes = plt.subplots(1, len(bases), figsize=(4.2 * len(bases), 4.2), squeeze=False,
-                             sharey=True)
-    for ax, base in zip(axes[0], bases):
+    cols = min(2, len(bases))
+    rows_ = (len(bases) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_, cols, figsize=(6 * cols, 4.5 * rows_), squeeze=False)
+    flat = [ax for row in axes for ax in row]
+    for ax in flat[len(bases):]:
+        ax.set_visible(False)
+    for ax, base in zip(flat, bases):
         for n, (knob, best) in enumerate(KNOBS.items()):
             good = [(v, r) for v, r in series(runs[base], knob) if r["status"] == "succeeded"]
             if len(good) < 2:
                 continue
             ref_value = best(v for v, _ in good)
             ref = next(r for v, r in good if v == ref_value)
-            pts = [(cost(r)[0], abs(compare(r, ref)["mu_star_bulk"][2]),
+            pts = [(cost(r)[1], abs(compare(r, ref)["mu_star_bulk"][2]),
                     abs(compare(r, ref)["mu_star_bulk"][3]), v)
                    for v, r in good if r is not ref]
             if not pts:
@@ -140,21 +149,22 @@ def plot(runs, out):
             color = f"C{n}"
             ax.plot([p[0] for p in pts], [p[1] for p in pts], "-", color=color,
                     label=f"{KNOB_LABEL[knob]} (ref {ref_value:g})")
-            for wall, rel, z, v in pts:
+            for work, rel, z, v in pts:
                 # Filled: beyond the noise (|z| > 1); open: within the error bars.
-                ax.plot(wall, rel, "o", color=color, mfc=color if z > 1 else "white")
-                ax.annotate(f"{v:g}", (wall, rel), textcoords="offset points", xytext=(3, 3),
+                ax.plot(work, rel, "o", color=color, mfc=color if z > 1 else "white")
+                ax.annotate(f"{v:g}", (work, rel), textcoords="offset points", xytext=(3, 3),
                             fontsize=7)
             noise = number(ref, "mu_star_bulk_err") / abs(number(ref, "mu_star_bulk"))
             ax.axhline(noise, color=color, ls=":", lw=0.8)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_title(base)
-        ax.set_xlabel("wall seconds of the run (one core)")
-    axes[0][0].set_ylabel("|mu* - mu*_ref| / mu*_ref (open: within error bars;\n"
-                          "dotted: the reference's own error bar)")
-    axes[0][-1].legend(fontsize=7, loc="lower right")
-    fig.suptitle("Speed against accuracy on the paper's scene (1024 discs unless N varies)")
+        ax.set_xlabel("particle-steps of the run (compression and shear)")
+        ax.set_ylabel("|mu* - mu*_ref| / mu*_ref")
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle("Speed against accuracy on the paper's scene (1024 discs unless N varies).\n"
+                 "Open markers: within the error bars; dotted: the reference's own error bar",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
