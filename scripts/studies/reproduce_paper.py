@@ -64,7 +64,7 @@ def preparation(geometry, discs, seed, dt_fraction):
     }
 
 
-def shear_scene(prep_id, geometry, strain, reading, dt_fraction):
+def shear_scene(prep_id, geometry, strain, reading, dt_fraction, until_critical_state):
     contact = copy.deepcopy(CONTACT)
     contact["rotation_threshold"] = {"mu_c": 0.0, **READINGS[reading]}
     boundary = dict(BOUNDARY[geometry])
@@ -75,7 +75,8 @@ def shear_scene(prep_id, geometry, strain, reading, dt_fraction):
         "particles": {"from_job": prep_id},
         "contact": contact,
         "boundary": boundary,
-        "protocol": [{"stage": "shear", "inertial_number": 1.0e-3, "strain": strain}],
+        "protocol": [{"stage": "shear", "inertial_number": 1.0e-3, "strain": strain,
+                      **({"until": {"critical_state": True}} if until_critical_state else {})}],
         "integration": {"dt_fraction": dt_fraction, "max_overlap": 0.5},
         "output": {"observables_every": {"strain": 0.004}, "frames_every": {"strain": 0.1},
                    "fields": ["position", "velocity", "angular_velocity", "contacts"]},
@@ -149,6 +150,8 @@ def main():
     ap.add_argument("--readings", default="default")
     ap.add_argument("--strain", type=float, default=1.0)
     ap.add_argument("--out", default="docs/data/reproduction")
+    ap.add_argument("--until-critical-state", action="store_true",
+                    help="end each shear when the detector has its window; --strain is the cap")
     ap.add_argument("--dt-fraction", type=float, default=0.02,
                     help="integration.dt_fraction of every job (docs/speed-accuracy.md)")
     args = ap.parse_args()
@@ -167,8 +170,10 @@ def main():
     curve_path = os.path.join(args.out, "q_over_p_strain.csv")
     rows = read_rows(table_path)
     curves = read_rows(curve_path)
-    done = {row_key(r) for r in rows if r.get("state") == "succeeded"}
-    # A row that did not succeed is run again; its old row goes.
+    done = {row_key(r) for r in rows
+            if r.get("state") == "succeeded" and str(r.get("reached")) == "True"}
+    # A row that did not succeed, or whose shear was too short for a critical state (run it
+    # again with a larger --strain), is run again; its old row goes.
     rows = [r for r in rows if row_key(r) in done]
     todo = {(g, r, s): [v for v in values if (g, r, s, v, args.discs, args.dt_fraction) not in done]
             for g in geometries for r in readings for s in seeds}
@@ -192,7 +197,8 @@ def main():
     sweeps = {}
     for (g, r, s), todo_values in todo.items():
         sweeps[(g, r, s)] = client.sweep(
-            shear_scene(preps[(g, s)].id, g, args.strain, r, args.dt_fraction),
+            shear_scene(preps[(g, s)].id, g, args.strain, r, args.dt_fraction,
+                        args.until_critical_state),
             "/contact/rotation_threshold/mu_c", todo_values, seeds=[s],
             fit="saturating_exponential")
     for (g, r, s), sweep in sweeps.items():
@@ -202,6 +208,7 @@ def main():
             analysis = job.analysis()
             out = {"geometry": g, "reading": r, "seed": s, "mu_c": entry["value"],
                    "discs": args.discs, "dt_fraction": args.dt_fraction,
+                   "strain_cap": args.strain, "until_critical_state": args.until_critical_state,
                    "job_id": entry["job_id"], "state": job.status()["state"],
                    "reached": analysis["critical_state"]["reached"],
                    "window": f"{analysis['critical_state']['strain_begin']}-{analysis['critical_state']['strain_end']}",
