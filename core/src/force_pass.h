@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cell_geometry.h"
-#include "contact_laws.h"
+#include "laws/law_set.h"
 #include "neighbor_list.h"
 #include "shearcell/disc_state.h"
 #include "shearcell/run_diagnostics.h"
@@ -17,24 +17,6 @@
 #include "worker_team.h"
 
 namespace shearcell {
-
-/// The parameters of every law; a pass reads only those of the laws it was built for.
-struct LawParameters {
-  laws::HertzNormal hertz;
-  laws::LinearNormal linear;
-  laws::Tangential tangential;
-  laws::Rolling rolling;
-  NormalModel normal_model = NormalModel::hertz;
-  bool has_tangential = false, has_rolling = false, has_threshold = false;
-  RotationThreshold threshold;  ///< mu_c and its reading, when has_threshold
-  /// What the threshold's reading needs the pass to sum besides S_i = sum |f_n|.
-  bool lever_r_ij = false;     ///< S_i sums R_ij |f_n| (lever R_ij)
-  bool normal_vector = false;  ///< also sum f_n n per disc (magnitude_of_sum)
-  bool rolling_apart = false;  ///< also sum the rolling torques per disc (sliding_only)
-
-  static LawParameters from(const ContactModel& model);
-  bool makes_torque() const { return has_tangential || has_rolling; }
-};
 
 /// What a pass measures besides forces.
 enum class PassMode {

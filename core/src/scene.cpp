@@ -2,10 +2,13 @@
 
 #include "shearcell/simulation.h"
 
+#include "laws/normal_laws.h"
+
 namespace shearcell {
 
 const char* to_string(NormalModel m) {
-  return m == NormalModel::hertz ? "hertz" : "linear";
+  const char* name = laws::NormalLaws::visit(m, [](auto law) { return decltype(law)::name; });
+  return name ? name : "unregistered";
 }
 
 const char* to_string(RadiusDistribution d) {

@@ -6,6 +6,10 @@
 #include <numbers>
 #include <vector>
 
+#include "laws/normal_laws.h"
+#include "laws/rolling_spring.h"
+#include "laws/tangential_spring.h"
+
 namespace shearcell {
 
 namespace {
@@ -72,27 +76,34 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
   const LightestPair pair{r_min, m_min};
   const NormalLaw law = stiffest_normal(scene);
   const double m_ij = pair.m_ij(), r_ij = pair.r_ij();
-  double k_eff = law.stiffness;
   std::optional<double> overlap = scene.integration.characteristic_overlap;
-  if (law.model == NormalModel::hertz) {
-    if (!overlap) {
-      // h* from k_n sqrt(R_ij) h*^{3/2} = F*, F* from the confining load or the fastest impact.
-      double force = 0;
-      if (scene.boundary.confining_pressure)
-        force = *scene.boundary.confining_pressure * 2 * r_max;
-      else if (speed_max > 0)
-        force = m_ij * (2 * speed_max) * (2 * speed_max) / r_min;
-      if (force > 0) overlap = std::pow(force / (law.stiffness * std::sqrt(r_ij)), 2.0 / 3.0);
-    }
-    if (overlap) {
-      k_eff = 1.5 * law.stiffness * std::sqrt(r_ij * *overlap);
-      choice.characteristic_overlap_ratio = *overlap / r_ij;
-    }
-  }
-  const bool can_estimate = law.model == NormalModel::linear || overlap.has_value();
+  // The law's stiffness at the characteristic overlap; none where it needs one and the
+  // scene gives no way to estimate it.
+  const std::optional<double> k_eff =
+      laws::NormalLaws::visit(law.model, [&](auto tag) -> std::optional<double> {
+        using Law = decltype(tag);
+        const Law normal = Law::from(law);
+        if constexpr (Law::stiffness_needs_overlap) {
+          if (!overlap) {
+            // h* from f_elastic(h*) = F*, F* from the confining load or the fastest impact.
+            double force = 0;
+            if (scene.boundary.confining_pressure)
+              force = *scene.boundary.confining_pressure * 2 * r_max;
+            else if (speed_max > 0)
+              force = m_ij * (2 * speed_max) * (2 * speed_max) / r_min;
+            if (force > 0) overlap = normal.overlap_of_force(force, r_ij);
+          }
+          if (!overlap) return std::nullopt;
+          choice.characteristic_overlap_ratio = *overlap / r_ij;
+          return normal.stiffness_at(*overlap, r_ij);
+        } else {
+          return normal.stiffness_at(0.0, r_ij);
+        }
+      });
+  const bool can_estimate = k_eff.has_value();
   const bool has_discs = m_min > 0;
   if (can_estimate && has_discs) {
-    choice.t_c = std::numbers::pi * std::sqrt(m_ij / k_eff);
+    choice.t_c = std::numbers::pi * std::sqrt(m_ij / *k_eff);
     choice.periods.normal = choice.t_c;
   }
   if (has_discs) {
@@ -100,15 +111,16 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
     for (const ContactModel* model : contact_models(scene)) {
       if (model->tangential && model->tangential->stiffness > 0)
         shorten(choice.periods.tangential,
-                std::numbers::pi * std::sqrt((m_ij / 3) / (model->tangential->stiffness * r_ij)));
+                laws::Tangential::half_period(*model->tangential, m_ij, r_ij));
       if (model->rolling && model->rolling->stiffness > 0)
         shorten(choice.periods.rolling,
-                std::numbers::pi *
-                    std::sqrt(pair.j_ij() / (model->rolling->stiffness * r_ij * r_ij * r_ij)));
+                laws::Rolling::half_period(*model->rolling, pair.j_ij(), r_ij));
       double rate = model->normal.damping;
-      if (model->tangential) rate = std::max(rate, 3 * model->tangential->damping);
+      if (model->tangential)
+        rate = std::max(rate, laws::Tangential::damping_rate(*model->tangential));
       if (model->rolling)
-        rate = std::max(rate, model->rolling->damping * m_ij * r_ij * r_ij / pair.j_ij());
+        rate =
+            std::max(rate, laws::Rolling::damping_rate(*model->rolling, m_ij, r_ij, pair.j_ij()));
       if (rate > 0) shorten(choice.periods.damping, std::numbers::pi / rate);
     }
   }

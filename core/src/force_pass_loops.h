@@ -1,0 +1,365 @@
+// The loops of the force pass, as templates over the laws (see force_pass.h). Only
+// force_pass.cpp instantiates them for the scene's table (laws::NormalLaws); a test may
+// instantiate them for a table of its own (tests/core/law_registry_test.cpp).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+#include "force_pass.h"
+
+namespace shearcell {
+
+namespace force_pass_detail {
+
+/// What one listed pair contributes in this pass.
+struct PairOutcome {
+  bool touching = false;
+  double fx = 0, fy = 0;  ///< force on i (the opposite acts on j)
+  double torque_i = 0, torque_j = 0;
+  double f_n = 0, f_t = 0, tau_roll = 0;
+  double dx = 0, dy = 0;  ///< r_i - r_j, image-corrected
+  double nx = 0, ny = 0;
+  double r_ij = 0;
+  double overlap_ratio = 0;  ///< h / R_ij
+  double dissipated = 0;     ///< energy the contact took out of the motion over dt
+  bool sliding = false;
+};
+
+template <class Normal, class Tangential, class Rolling>
+struct PairKernel {
+  const Normal normal;
+  const LawParameters& params;
+  const DiscState& d;
+  NeighborList& list;
+  const CellGeometry& geom;
+  double dt;
+
+  /// Evaluates pair k and advances its springs (ends them when the discs separate).
+  PairOutcome operator()(std::size_t k) const {
+    PairOutcome out;
+    auto& springs = list.springs;
+    const auto i = static_cast<std::size_t>(list.first_[k]);
+    const auto j = static_cast<std::size_t>(list.second_[k]);
+    double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j], dvx = d.vx[i] - d.vx[j];
+    geom.nearest_image(dx, dy, dvx);
+    const double r_sum = d.radius[i] + d.radius[j];
+    const double dist2 = dx * dx + dy * dy;
+    if (dist2 >= r_sum * r_sum) {
+      // A spring that ends with the contact takes its energy with it.
+      const double r_ij = d.radius[i] * d.radius[j] / r_sum;
+      if constexpr (Tangential::enabled) {
+        out.dissipated += params.tangential.energy(springs.xi_t[k], r_ij);
+        springs.xi_t[k] = 0;
+        springs.sliding[k] = 0;
+      }
+      if constexpr (Rolling::enabled) {
+        out.dissipated += params.rolling.energy(springs.xi_r[k], r_ij);
+        springs.xi_r[k] = 0;
+        springs.rolling_sliding[k] = 0;
+      }
+      return out;
+    }
+    const double dist = std::sqrt(dist2);
+    const double nx = dx / dist, ny = dy / dist;
+    const double tx = -ny, ty = nx;
+    const double h = r_sum - dist;
+    const double r_ij = d.radius[i] * d.radius[j] / r_sum;
+    const double m_ij = 1.0 / (d.inv_mass[i] + d.inv_mass[j]);  // wall discs: m_ij = m_free
+    const double a_i = d.radius[i] - 0.5 * h, a_j = d.radius[j] - 0.5 * h;
+    const double dvy = d.vy[i] - d.vy[j];
+    const double v_n = dvx * nx + dvy * ny;
+    const double v_t = dvx * tx + dvy * ty - (a_i * d.omega[i] + a_j * d.omega[j]);
+    out.touching = true;
+    out.f_n = normal.magnitude(h, r_ij, m_ij, v_n);
+    out.overlap_ratio = h / r_ij;
+    out.dissipated = laws::normal_dissipation(normal, out.f_n, h, r_ij, m_ij, v_n, dt);
+    if constexpr (Tangential::enabled) {
+      bool slid = false;
+      double lost = 0;
+      out.f_t = params.tangential.force(springs.xi_t[k], v_t, r_ij, m_ij, out.f_n, dt, slid, lost);
+      springs.sliding[k] = slid;
+      out.sliding = slid;
+      out.dissipated += lost;
+    }
+    if constexpr (Rolling::enabled) {
+      bool rolled = false;
+      double lost = 0;
+      const double v_r = r_ij * (d.omega[i] - d.omega[j]);
+      const double f_r =
+          params.rolling.force(springs.xi_r[k], v_r, r_ij, m_ij, out.f_n, dt, rolled, lost);
+      springs.rolling_sliding[k] = rolled;
+      out.dissipated += lost;
+      out.tau_roll = r_ij * f_r;  // tau_i = R_ij (n x f_r)_z, tau_j = -tau_i
+    }
+    out.fx = out.f_n * nx + out.f_t * tx;
+    out.fy = out.f_n * ny + out.f_t * ty;
+    // (l_i x f_t)_z = -a_i f_t and (l_j x -f_t)_z = -a_j f_t: the same contact point, so
+    // the pair's angular momentum is conserved.
+    out.torque_i = -a_i * out.f_t + out.tau_roll;
+    out.torque_j = -a_j * out.f_t - out.tau_roll;
+    out.dx = dx;
+    out.dy = dy;
+    out.nx = nx;
+    out.ny = ny;
+    out.r_ij = r_ij;
+    return out;
+  }
+};
+
+/// The virial is summed per first disc of the pairs, then over discs in order: the serial
+/// and the threaded pass use this one order, so they agree to the bit.
+struct VirialSum {
+  double total[2][2] = {{0, 0}, {0, 0}};
+  double part[2][2] = {{0, 0}, {0, 0}};
+  void add(const PairOutcome& o) {
+    part[0][0] += o.fx * o.dx;
+    part[0][1] += o.fx * o.dy;
+    part[1][0] += o.fy * o.dx;
+    part[1][1] += o.fy * o.dy;
+  }
+  void close_part() {
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        total[a][b] += part[a][b];
+        part[a][b] = 0;
+      }
+  }
+};
+
+inline void reset_forces(DiscState& d, const LawParameters& params) {
+  std::fill(d.fx.begin(), d.fx.end(), 0.0);
+  std::fill(d.fy.begin(), d.fy.end(), 0.0);
+  std::fill(d.torque.begin(), d.torque.end(), 0.0);
+  params.threshold.reset_sums(d);
+}
+
+template <class Normal, class Tangential, class Rolling, PassMode Mode>
+void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
+                 const LawParameters& params, double dt, PassTally& tally) {
+  const PairKernel<Normal, Tangential, Rolling> kernel{
+      Normal::from(params.normal), params, d, list, geom, dt};
+  const std::size_t n = d.size();
+  reset_forces(d, params);
+  tally.clear();  // every sum starts afresh; the per-contact buffers keep their capacity
+  if constexpr (Mode == PassMode::record) tally.contacts_of.assign(n, 0);
+  VirialSum virial;
+  std::int32_t current_first = list.size() ? list.first_[0] : 0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const PairOutcome o = kernel(k);
+    tally.dissipated += o.dissipated;
+    if (!o.touching) continue;
+    const auto i = static_cast<std::size_t>(list.first_[k]);
+    const auto j = static_cast<std::size_t>(list.second_[k]);
+    d.fx[i] += o.fx;
+    d.fy[i] += o.fy;
+    d.fx[j] -= o.fx;
+    d.fy[j] -= o.fy;
+    params.threshold.add_sums(d, i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+    params.threshold.add_sums(d, j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+    if constexpr (Tangential::enabled || Rolling::enabled) {
+      d.torque[i] += o.torque_i;
+      d.torque[j] += o.torque_j;
+    }
+    if (o.overlap_ratio > tally.max_overlap_ratio) {
+      tally.max_overlap_ratio = o.overlap_ratio;
+      tally.worst_i = static_cast<std::int32_t>(i);
+      tally.worst_j = static_cast<std::int32_t>(j);
+    }
+    if constexpr (Mode != PassMode::forces) {
+      if (list.first_[k] != current_first) {
+        virial.close_part();
+        current_first = list.first_[k];
+      }
+      virial.add(o);
+    }
+    if constexpr (Mode == PassMode::record) {
+      tally.overlap_sum += o.overlap_ratio;
+      tally.large_overlaps += o.overlap_ratio > diagnostic_limits::large_overlap;
+      ++tally.contacts_of[i];
+      ++tally.contacts_of[j];
+      if (d.kind[i] == DiscKind::free && d.kind[j] == DiscKind::free) {
+        ++tally.free_free;
+        tally.fabric[0][0] += o.nx * o.nx;
+        tally.fabric[0][1] += o.nx * o.ny;
+        tally.fabric[1][0] += o.ny * o.nx;
+        tally.fabric[1][1] += o.ny * o.ny;
+      } else {
+        ++tally.free_wall;
+      }
+      tally.sliding += o.sliding;
+      tally.forces.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), o.f_n,
+                              o.f_t, o.tau_roll, static_cast<std::uint8_t>(o.sliding)});
+    }
+  }
+  virial.close_part();
+  std::copy(&virial.total[0][0], &virial.total[0][0] + 4, &tally.virial[0][0]);
+}
+
+/// The same pass on a team: pairs are evaluated in slices, then each disc gathers its pairs
+/// in ascending order (NeighborList::disc_pairs_), the order of the serial pass.
+template <class Normal, class Tangential, class Rolling, PassMode Mode>
+void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
+                   const LawParameters& params, double dt, PassTally& tally, WorkerTeam& team) {
+  const PairKernel<Normal, Tangential, Rolling> kernel{
+      Normal::from(params.normal), params, d, list, geom, dt};
+  const std::size_t pairs = list.size(), n = d.size();
+  tally.clear();
+  auto& outcome = tally.pair_outcomes;
+  outcome.resize(pairs);
+  const int parts = team.size();
+  std::vector<double> ratio(static_cast<std::size_t>(parts), 0.0);
+  std::vector<std::size_t> worst(static_cast<std::size_t>(parts), pairs);
+  std::vector<double> dissipated(static_cast<std::size_t>(parts), 0.0);
+  team.run([&](int t) {
+    const auto [begin, end] = slice(pairs, t, parts);
+    auto& r = ratio[static_cast<std::size_t>(t)];
+    auto& lost = dissipated[static_cast<std::size_t>(t)];
+    for (std::size_t k = begin; k < end; ++k) {
+      const PairOutcome o = kernel(k);
+      lost += o.dissipated;
+      outcome[k] = {o.touching, o.fx, o.fy, o.torque_i, o.torque_j, o.f_n,
+                    o.dx,       o.dy, o.nx, o.ny,       o.r_ij,     o.tau_roll};
+      if (o.touching && o.overlap_ratio > r) {
+        r = o.overlap_ratio;
+        worst[static_cast<std::size_t>(t)] = k;
+      }
+    }
+  });
+  if (params.threshold.normal_vector) {  // every entry is written below
+    d.normal_vector_x.resize(n);
+    d.normal_vector_y.resize(n);
+  }
+  if (params.threshold.rolling_apart) d.rolling_torque.resize(n);
+  auto& part = tally.disc_virial;
+  if constexpr (Mode != PassMode::forces) part.resize(4 * n);  // every entry is written below
+  team.run([&](int t) {
+    const auto [begin, end] = slice(n, t, parts);
+    for (std::size_t i = begin; i < end; ++i) {
+      double fx = 0, fy = 0, tq = 0, w[4] = {0, 0, 0, 0};
+      d.normal_sum[i] = 0;
+      if (params.threshold.normal_vector) d.normal_vector_x[i] = d.normal_vector_y[i] = 0;
+      if (params.threshold.rolling_apart) d.rolling_torque[i] = 0;
+      for (auto s = list.disc_start_[i]; s < list.disc_start_[i + 1]; ++s) {
+        const auto k = static_cast<std::size_t>(list.disc_pairs_[static_cast<std::size_t>(s)]);
+        const PassTally::PairForces& o = outcome[k];
+        if (!o.touching) continue;
+        const bool first = static_cast<std::size_t>(list.first_[k]) == i;
+        params.threshold.add_sums(d, i, first ? 1.0 : -1.0, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+        if (first) {
+          fx += o.fx;
+          fy += o.fy;
+          tq += o.torque_i;
+          if constexpr (Mode != PassMode::forces) {
+            w[0] += o.fx * o.dx;
+            w[1] += o.fx * o.dy;
+            w[2] += o.fy * o.dx;
+            w[3] += o.fy * o.dy;
+          }
+        } else {
+          fx -= o.fx;
+          fy -= o.fy;
+          tq += o.torque_j;
+        }
+      }
+      d.fx[i] = fx;
+      d.fy[i] = fy;
+      d.torque[i] = Tangential::enabled || Rolling::enabled ? tq : 0.0;
+      if constexpr (Mode != PassMode::forces) std::copy(w, w + 4, &part[4 * i]);
+    }
+  });
+  if constexpr (Mode != PassMode::forces) {
+    double total[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < 4; ++c) total[c] += part[4 * i + c];
+    std::copy(total, total + 4, &tally.virial[0][0]);
+  }
+  for (double lost : dissipated) tally.dissipated += lost;
+  for (std::size_t t = 0; t < ratio.size(); ++t)
+    if (ratio[t] > tally.max_overlap_ratio) {
+      tally.max_overlap_ratio = ratio[t];
+      tally.worst_i = list.first_[worst[t]];
+      tally.worst_j = list.second_[worst[t]];
+    }
+}
+
+template <class Normal, class Tangential, class Rolling, PassMode Mode>
+void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
+                const LawParameters& params, double dt, PassTally& tally, WorkerTeam* team) {
+  // Output steps are rare: they keep the serial pass, which also lists the contacts.
+  if constexpr (Mode != PassMode::record) {
+    if (team && team->size() > 1) {
+      threaded_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally, *team);
+      return;
+    }
+  }
+  serial_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally);
+}
+
+template <class Normal, class Tangential, class Rolling>
+ForcePassFn pick_mode(PassMode mode) {
+  switch (mode) {
+    case PassMode::forces:
+      return &force_pass<Normal, Tangential, Rolling, PassMode::forces>;
+    case PassMode::virial:
+      return &force_pass<Normal, Tangential, Rolling, PassMode::virial>;
+    case PassMode::record:
+      return &force_pass<Normal, Tangential, Rolling, PassMode::record>;
+  }
+  return nullptr;
+}
+
+template <class Normal, class Tangential>
+ForcePassFn pick_rolling(const LawParameters& p, PassMode mode) {
+  return p.has_rolling ? pick_mode<Normal, Tangential, laws::Rolling>(mode)
+                       : pick_mode<Normal, Tangential, laws::NoRolling>(mode);
+}
+
+template <class Normal>
+ForcePassFn pick_tangential(const LawParameters& p, PassMode mode) {
+  return p.has_tangential ? pick_rolling<Normal, laws::Tangential>(p, mode)
+                          : pick_rolling<Normal, laws::NoTangential>(p, mode);
+}
+
+template <class Normal>
+double elastic_energy(const Normal& normal, const DiscState& d, const NeighborList& list,
+                      const CellGeometry& geom, const LawParameters& laws) {
+  double energy = 0;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const auto i = static_cast<std::size_t>(list.first_[k]);
+    const auto j = static_cast<std::size_t>(list.second_[k]);
+    double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j], dvx = 0;
+    geom.nearest_image(dx, dy, dvx);
+    const double r_sum = d.radius[i] + d.radius[j];
+    const double dist2 = dx * dx + dy * dy;
+    if (dist2 >= r_sum * r_sum) continue;
+    const double h = r_sum - std::sqrt(dist2);
+    const double r_ij = d.radius[i] * d.radius[j] / r_sum;
+    energy += normal.energy(h, r_ij);
+    if (laws.has_tangential) energy += laws.tangential.energy(list.springs.xi_t[k], r_ij);
+    if (laws.has_rolling) energy += laws.rolling.energy(list.springs.xi_r[k], r_ij);
+  }
+  return energy;
+}
+
+}  // namespace force_pass_detail
+
+/// The pass for these laws and this mode, the normal law looked up in the table List.
+template <class List>
+ForcePassFn select_force_pass_in(const LawParameters& laws, PassMode mode) {
+  return List::visit(laws.normal.model, [&](auto law) {
+    return force_pass_detail::pick_tangential<decltype(law)>(laws, mode);
+  });
+}
+
+/// contact_elastic_energy with the normal law looked up in the table List.
+template <class List>
+double contact_elastic_energy_in(const DiscState& d, const NeighborList& list,
+                                 const CellGeometry& geom, const LawParameters& laws) {
+  return List::visit(laws.normal.model, [&](auto law) {
+    return force_pass_detail::elastic_energy(decltype(law)::from(laws.normal), d, list, geom, laws);
+  });
+}
+
+}  // namespace shearcell

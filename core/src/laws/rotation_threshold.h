@@ -1,0 +1,95 @@
+// The rotation threshold (physics.md "Rotation threshold", "Readings"), a policy applied
+// after each force pass: disc i is blocked when
+//   |T_i| < mu_c R_i S_i,   S_i = sum_c |f_n|                       (the paper's reading)
+// and a blocked disc gets T_i = 0 and omega_i = 0. The readings the paper's words admit:
+//   force_sum magnitude_of_sum: S_i = |sum_c f_n n|
+//   torque    sliding_only:     T_i without the rolling torques
+//   lever     R_ij:             mu_c sum_c R_ij |f_n| in place of mu_c R_i S_i
+//   reset     omega_only / torque_only: zero only one of the two.
+// The force pass sums what the reading needs (add_sums); apply() then blocks the discs.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "shearcell/disc_state.h"
+#include "shearcell/scene.h"
+
+namespace shearcell::laws {
+
+struct ThresholdPolicy {
+  static constexpr const char* name = "threshold";
+
+  bool enabled = false;
+  RotationThreshold reading;   ///< mu_c and its reading, when enabled
+  bool lever_r_ij = false;     ///< S_i sums R_ij |f_n| (lever R_ij)
+  bool normal_vector = false;  ///< also sum f_n n per disc (magnitude_of_sum)
+  bool rolling_apart = false;  ///< also sum the rolling torques per disc (sliding_only)
+
+  static ThresholdPolicy from(const std::optional<RotationThreshold>& block, bool has_rolling) {
+    ThresholdPolicy p;
+    p.enabled = block.has_value();
+    if (!block) return p;
+    p.reading = *block;
+    p.lever_r_ij = block->lever == ThresholdLever::R_ij;
+    p.normal_vector = block->force_sum == ThresholdForceSum::magnitude_of_sum;
+    p.rolling_apart = block->torque == ThresholdTorque::sliding_only && has_rolling;
+    return p;
+  }
+
+  /// "threshold", or "threshold(force_sum,torque,lever,reset)" for a reading not the paper's.
+  std::string describe() const {
+    if (reading.default_reading()) return name;
+    return std::string(name) + "(" + to_string(reading.force_sum) + "," +
+           to_string(reading.torque) + "," + to_string(reading.lever) + "," +
+           to_string(reading.reset) + ")";
+  }
+
+  /// Zeroes the sums of one pass (S_i is always summed; the others when the reading needs them).
+  void reset_sums(DiscState& d) const {
+    std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
+    if (normal_vector) {
+      d.normal_vector_x.assign(d.size(), 0.0);
+      d.normal_vector_y.assign(d.size(), 0.0);
+    }
+    if (rolling_apart) d.rolling_torque.assign(d.size(), 0.0);
+  }
+
+  /// The sums of one contact on `disc`: sign +1 for i, -1 for j (the opposite force).
+  void add_sums(DiscState& d, std::size_t disc, double sign, double f_n, double nx, double ny,
+                double r_ij, double tau_roll) const {
+    const double weighted = lever_r_ij ? r_ij * f_n : f_n;
+    d.normal_sum[disc] += weighted;
+    if (normal_vector) {
+      d.normal_vector_x[disc] += sign * weighted * nx;
+      d.normal_vector_y[disc] += sign * weighted * ny;
+    }
+    if (rolling_apart) d.rolling_torque[disc] += sign * tau_roll;
+  }
+
+  /// Blocks the free discs [0, free_count) whose torque the threshold holds.
+  void apply(DiscState& d, std::size_t free_count) const {
+    d.contact_torque = d.torque;
+    if (!enabled) return;
+    const double mu_c = reading.mu_c;
+    const bool zero_torque = reading.reset != ThresholdReset::omega_only;
+    const bool zero_omega = reading.reset != ThresholdReset::torque_only;
+    for (std::size_t i = 0; i < free_count; ++i) {
+      const double torque = rolling_apart ? d.torque[i] - d.rolling_torque[i] : d.torque[i];
+      const double sum =
+          normal_vector ? std::hypot(d.normal_vector_x[i], d.normal_vector_y[i]) : d.normal_sum[i];
+      const double resistance = lever_r_ij ? sum : d.radius[i] * sum;
+      const bool block = std::abs(torque) < mu_c * resistance;
+      d.blocked[i] = block;
+      if (block) {
+        if (zero_torque) d.torque[i] = 0;
+        if (zero_omega) d.omega[i] = 0;
+      }
+    }
+  }
+};
+
+}  // namespace shearcell::laws
