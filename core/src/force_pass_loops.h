@@ -72,7 +72,7 @@ struct PairKernel {
     const double v_n = dvx * nx + dvy * ny;
     const double v_t = dvx * tx + dvy * ty - (a_i * d.omega[i] + a_j * d.omega[j]);
     out.touching = true;
-    out.f_n = normal.magnitude(h, r_ij, m_ij, v_n);
+    out.f_n = laws::normal_force(normal, h, r_ij, m_ij, v_n);
     out.overlap_ratio = h / r_ij;
     out.dissipated = laws::normal_dissipation(normal, out.f_n, h, r_ij, m_ij, v_n, dt);
     if constexpr (Tangential::enabled) {

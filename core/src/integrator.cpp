@@ -4,58 +4,62 @@
 
 namespace shearcell {
 
+namespace {
+
+/// The arrays of the translational kick (raw pointers: the loops vectorise).
+struct Translation {
+  double* vx;
+  double* vy;
+  const double* fx;
+  const double* fy;
+  const double* im;
+  explicit Translation(DiscState& d)
+      : vx(d.vx.data()), vy(d.vy.data()), fx(d.fx.data()), fy(d.fy.data()), im(d.inv_mass.data()) {}
+};
+
+/// omega += T / J dt/2 for every disc: the wall discs are glued in position, not in spin.
+void kick_spin(DiscState& d, double half) {
+  double* omega = d.omega.data();
+  const double* tq = d.torque.data();
+  const double* ij = d.inv_inertia.data();
+  for (std::size_t i = 0; i < d.size(); ++i) omega[i] += tq[i] * ij[i] * half;
+}
+
+}  // namespace
+
 void kick_and_drift(World& w, double dt, SpinSettings spin) {
   DiscState& d = w.d;
   const double half = 0.5 * dt;
-  const std::size_t n = d.size(), free = w.free_count;
+  const Translation t(d);
   double* x = d.x.data();
   double* y = d.y.data();
-  double* vx = d.vx.data();
-  double* vy = d.vy.data();
-  const double* fx = d.fx.data();
-  const double* fy = d.fy.data();
-  const double* im = d.inv_mass.data();
-  for (std::size_t i = 0; i < free; ++i) {
-    vx[i] += fx[i] * im[i] * half;
-    vy[i] += fy[i] * im[i] * half;
-    const double ddx = vx[i] * dt, ddy = vy[i] * dt;
+  for (std::size_t i = 0; i < w.free_count; ++i) {
+    t.vx[i] += t.fx[i] * t.im[i] * half;
+    t.vy[i] += t.fy[i] * t.im[i] * half;
+    const double ddx = t.vx[i] * dt, ddy = t.vy[i] * dt;
     x[i] += ddx;
     y[i] += ddy;
     w.displace(i, ddx, ddy);
   }
-  double* omega = d.omega.data();
-  if (spin.torque_active) {
-    const double* tq = d.torque.data();
-    const double* ij = d.inv_inertia.data();
-    for (std::size_t i = 0; i < n; ++i) omega[i] += tq[i] * ij[i] * half;
-  }
+  if (spin.torque_active) kick_spin(d, half);
   if (spin.spin_any) {
     double* th = d.angle.data();
-    for (std::size_t i = 0; i < n; ++i) th[i] += omega[i] * dt;
+    const double* omega = d.omega.data();
+    for (std::size_t i = 0; i < d.size(); ++i) th[i] += omega[i] * dt;
   }
 }
 
 double second_kick(World& w, double dt, SpinSettings spin) {
   DiscState& d = w.d;
   const double half = 0.5 * dt;
-  const std::size_t n = d.size(), free = w.free_count;
-  double* vx = d.vx.data();
-  double* vy = d.vy.data();
-  const double* fx = d.fx.data();
-  const double* fy = d.fy.data();
-  const double* im = d.inv_mass.data();
+  const Translation t(d);
   double check = 0;
-  for (std::size_t i = 0; i < free; ++i) {
-    vx[i] += fx[i] * im[i] * half;
-    vy[i] += fy[i] * im[i] * half;
-    check += vx[i] + vy[i];
+  for (std::size_t i = 0; i < w.free_count; ++i) {
+    t.vx[i] += t.fx[i] * t.im[i] * half;
+    t.vy[i] += t.fy[i] * t.im[i] * half;
+    check += t.vx[i] + t.vy[i];
   }
-  if (spin.torque_active) {
-    double* omega = d.omega.data();
-    const double* tq = d.torque.data();
-    const double* ij = d.inv_inertia.data();
-    for (std::size_t i = 0; i < n; ++i) omega[i] += tq[i] * ij[i] * half;
-  }
+  if (spin.torque_active) kick_spin(d, half);
   return check;
 }
 

@@ -71,39 +71,6 @@ struct Simulation::Impl {
   // ---------------------------------------------------------------- setup
   DiscState& d() { return world.d; }
 
-  /// "hertz+tangential" for one law set; "compress: hertz; shear: hertz+tangential" when
-  /// the stages differ.
-  std::string describe_laws() const {
-    auto one = [](const ContactModel& m) { return LawParameters::from(m).describe(); };
-    std::vector<std::string> per_stage;
-    for (const auto& st : scene.protocol)
-      per_stage.push_back(one(st.contact ? *st.contact : scene.contact));
-    const bool uniform = std::all_of(per_stage.begin(), per_stage.end(),
-                                     [&](const std::string& x) { return x == per_stage[0]; });
-    if (per_stage.empty()) return one(scene.contact);
-    if (uniform) return per_stage[0];
-    std::string text;
-    for (std::size_t k = 0; k < per_stage.size(); ++k)
-      text +=
-          (k ? "; " : "") + std::string(to_string(scene.protocol[k].kind)) + ": " + per_stage[k];
-    return text;
-  }
-
-  std::vector<std::string> scene_warnings() const {
-    std::vector<std::string> out;
-    const auto omega_only = [](const ContactModel& m) {
-      return m.rotation_threshold && m.rotation_threshold->reset == ThresholdReset::omega_only;
-    };
-    bool any = omega_only(scene.contact);
-    for (const auto& st : scene.protocol) any = any || (st.contact && omega_only(*st.contact));
-    if (any)
-      out.emplace_back(
-          "contact.rotation_threshold.reset = omega_only keeps the torque of a blocked disc, so "
-          "it spins up by about T dt / J each step: the threshold acts as a rotational viscosity "
-          "that changes with dt; check the result at a smaller integration.dt_fraction");
-    return out;
-  }
-
   void finish_setup(bool fresh_start) {
     if (world.size() == 0 && !setup_failure)
       setup_failure = Failure{"invalid_scene", "the scene has no discs", std::nullopt, std::nullopt,
@@ -136,8 +103,8 @@ struct Simulation::Impl {
     characteristic_overlap_ratio = ts.characteristic_overlap_ratio;
     info.disc_count = static_cast<std::int64_t>(world.size());
     info.free_disc_count = static_cast<std::int64_t>(world.free_count);
-    info.contact_laws = describe_laws();
-    info.warnings = scene_warnings();
+    info.contact_laws = describe_laws(scene);
+    info.warnings = law_warnings(scene);
     world.list.build(world.d, world.geometry(), world.skin, false);
   }
 

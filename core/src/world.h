@@ -65,10 +65,6 @@ struct World {
   double held_pressure() const;
 };
 
-}  // namespace shearcell
-
-namespace shearcell {
-
 /// The run's time step and normal contact time (fixed for the run).
 struct StepTimes {
   double dt = 0, t_c = 0;

@@ -92,5 +92,24 @@ TEST(WallConstruction, PolydisperseRowsHaveTheGrainsRadiiAndCloseOverLx) {
   }
 }
 
+/// The engine stores free discs first and the walls after (the hot loops run over ranges);
+/// a packing that breaks the order is refused at setup, not run with the walls mixed in.
+TEST(WallConstruction, APackingWithAWallDiscAmongTheFreeDiscsIsRefused) {
+  const Scene scene = walls_scene(WallDiscs::uniform);
+  Simulation made(scene);
+  ASSERT_FALSE(made.setup_failure());
+  const DiscState& d = made.discs();
+  ASSERT_EQ(d.kind.front(), DiscKind::free);
+  ASSERT_EQ(d.kind.back(), DiscKind::top_wall);
+  Snapshot packing = made.snapshot();
+  packing.discs.kind[3] = DiscKind::bottom_wall;
+  Simulation mixed(scene, packing, true);
+  ASSERT_TRUE(mixed.setup_failure());
+  EXPECT_EQ(mixed.setup_failure()->kind, "invalid_scene");
+  EXPECT_NE(mixed.setup_failure()->message.find("disc 4 is out of order"), std::string::npos)
+      << mixed.setup_failure()->message;
+  EXPECT_EQ(mixed.setup_failure()->disc, 4);
+}
+
 }  // namespace
 }  // namespace shearcell

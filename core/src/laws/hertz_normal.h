@@ -21,10 +21,6 @@ struct HertzNormal {
   static HertzNormal from(const NormalLaw& block) { return {block.stiffness, block.damping}; }
 
   double elastic(double h, double r_ij) const { return k * std::sqrt(r_ij * h) * h; }
-  double magnitude(double h, double r_ij, double m_ij, double v_n) const {
-    const double f = elastic(h, r_ij) - gamma * m_ij * v_n;
-    return f > 0 ? f : 0.0;
-  }
   double energy(double h, double r_ij) const { return 0.4 * elastic(h, r_ij) * h; }
 
   /// h* of a load F: k_n sqrt(R_ij) h*^{3/2} = F.

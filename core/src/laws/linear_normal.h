@@ -17,10 +17,6 @@ struct LinearNormal {
   static LinearNormal from(const NormalLaw& block) { return {block.stiffness, block.damping}; }
 
   double elastic(double h, double /*r_ij*/) const { return k * h; }
-  double magnitude(double h, double r_ij, double m_ij, double v_n) const {
-    const double f = elastic(h, r_ij) - gamma * m_ij * v_n;
-    return f > 0 ? f : 0.0;
-  }
   double energy(double h, double /*r_ij*/) const { return 0.5 * k * h * h; }
 
   double overlap_of_force(double force, double /*r_ij*/) const { return force / k; }

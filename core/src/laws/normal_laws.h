@@ -1,6 +1,9 @@
 // The table of normal laws a scene may name. The force pass, the contact-time estimate,
 // the elastic energy and the law's name are all chosen from this list, once per stage:
 // each law's loop is its own instantiation (no per-pair dispatch).
+// A normal law gives: model, name, stiffness_needs_overlap, from(NormalLaw), the members
+// k and gamma, elastic(h, R_ij), energy(h, R_ij), overlap_of_force(F, R_ij) and
+// stiffness_at(h, R_ij) (see linear_normal.h).
 // A new normal law: its header in this folder, its type in NormalLaws below, its
 // enumerator in NormalModel (scene.h); docs/architecture-laws.md walks through it.
 #pragma once
@@ -27,6 +30,14 @@ struct NormalLawList {
 };
 
 using NormalLaws = NormalLawList<HertzNormal, LinearNormal>;
+
+/// f_n = f_elastic(h) - gamma m_ij v_n, clamped at 0 (no tension): the damping every
+/// normal law shares.
+template <class Normal>
+double normal_force(const Normal& law, double h, double r_ij, double m_ij, double v_n) {
+  const double f = law.elastic(h, r_ij) - law.gamma * m_ij * v_n;
+  return f > 0 ? f : 0.0;
+}
 
 /// Energy a normal law dissipated over dt: (f_elastic - f_n) v_n dt, i.e. the damping
 /// gamma m v_n^2 dt, or the elastic force itself where the no-tension clamp acts.

@@ -40,6 +40,11 @@ struct ThresholdPolicy {
     return p;
   }
 
+  /// reset = omega_only: a blocked disc keeps its torque (a dt-dependent viscosity).
+  static bool keeps_torque(const std::optional<RotationThreshold>& block) {
+    return block && block->reset == ThresholdReset::omega_only;
+  }
+
   /// "threshold", or "threshold(force_sum,torque,lever,reset)" for a reading not the paper's.
   std::string describe() const {
     if (reading.default_reading()) return name;
