@@ -5,6 +5,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -43,43 +46,36 @@ std::string peer_address(socket_t sock, int* port = nullptr) {
   return numeric_address(addr, len, port);
 }
 
-// A socket stream whose reads give up when a request's headers have not all arrived by
-// the deadline (begin_request() starts it), whatever the pace of the bytes.
-class DeadlineStream : public httplib::Stream {
+// A socket stream that first hands out the bytes the gate already read (the request's
+// headers, and whatever followed them), then reads the socket with the read timeout.
+class BufferedStream : public httplib::Stream {
  public:
-  DeadlineStream(socket_t sock, int read_ms, int write_ms, double header_timeout_s)
-      : sock_(sock), read_ms_(read_ms), write_ms_(write_ms), header_timeout_s_(header_timeout_s) {}
+  BufferedStream(socket_t sock, std::string buffered, int read_ms, int write_ms)
+      : sock_(sock), buffer_(std::move(buffered)), read_ms_(read_ms), write_ms_(write_ms) {}
 
-  void begin_request() {
-    deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                   std::chrono::duration<double>(header_timeout_s_));
-    in_headers_ = true;
-    matched_ = 0;
+  /// What was read from the socket but not consumed (a pipelined next request).
+  std::string take_unread() { return buffer_.substr(begin_); }
+
+  bool is_readable() const override {
+    return begin_ < buffer_.size() || wait_for(sock_, POLLIN, read_ms_);
   }
-  bool timed_out() const { return timed_out_; }
-  bool has_buffered() const { return begin_ < end_; }
-
-  bool is_readable() const override { return begin_ < end_ || wait_for(sock_, POLLIN, timeout()); }
   bool is_writable() const override { return wait_for(sock_, POLLOUT, write_ms_); }
 
   ssize_t read(char* ptr, size_t size) override {
-    if (begin_ == end_) {
-      if (!wait_for(sock_, POLLIN, timeout())) {
-        timed_out_ = in_headers_ && Clock::now() >= deadline_;
-        return -1;
-      }
+    if (begin_ == buffer_.size()) {
+      if (!wait_for(sock_, POLLIN, read_ms_)) return -1;
+      char chunk[4096];
       ssize_t n;
       do {
-        n = ::recv(sock_, buffer_, sizeof buffer_, 0);
+        n = ::recv(sock_, chunk, sizeof chunk, 0);
       } while (n < 0 && errno == EINTR);
       if (n <= 0) return n;
+      buffer_.assign(chunk, static_cast<size_t>(n));
       begin_ = 0;
-      end_ = static_cast<size_t>(n);
     }
-    const size_t n = std::min(size, end_ - begin_);
-    std::memcpy(ptr, buffer_ + begin_, n);
+    const size_t n = std::min(size, buffer_.size() - begin_);
+    std::memcpy(ptr, buffer_.data() + begin_, n);
     begin_ += n;
-    if (in_headers_) track_headers(ptr, n);
     return static_cast<ssize_t>(n);
   }
 
@@ -104,64 +100,92 @@ class DeadlineStream : public httplib::Stream {
   socket_t socket() const override { return sock_; }
 
  private:
-  // Reads wait at most the read timeout, and while headers arrive no later than the deadline.
-  int timeout() const {
-    if (!in_headers_) return read_ms_;
-    const auto left =
-        std::chrono::duration_cast<std::chrono::milliseconds>(deadline_ - Clock::now()).count();
-    return static_cast<int>(std::max<long long>(0, std::min<long long>(left, read_ms_)));
-  }
-  void track_headers(const char* p, size_t n) {
-    static const char kEnd[] = "\r\n\r\n";
-    for (size_t i = 0; i < n && in_headers_; ++i) {
-      if (p[i] == kEnd[matched_])
-        ++matched_;
-      else
-        matched_ = p[i] == '\r' ? 1 : 0;
-      if (matched_ == 4) in_headers_ = false;
-    }
-  }
-
   socket_t sock_;
+  std::string buffer_;
+  size_t begin_ = 0;
   int read_ms_, write_ms_;
-  double header_timeout_s_;
-  Clock::time_point deadline_{};
-  bool in_headers_ = false, timed_out_ = false;
-  int matched_ = 0;
-  char buffer_[4096];
-  size_t begin_ = 0, end_ = 0;
 };
 
+bool headers_complete(const std::string& buffer) {
+  return buffer.find("\r\n\r\n") != std::string::npos;
+}
+
+void send_all(socket_t sock, const std::string& text) {
+  ::send(sock, text.data(), text.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+}
+
+std::string problem_response(const char* status_line, const std::string& slug,
+                             const std::string& title, int status, const std::string& detail) {
+  const std::string body = R"({"type":"/v1/problems/)" + slug + R"(","title":")" + title +
+                           R"(","status":)" + std::to_string(status) + R"(,"detail":")" + detail +
+                           R"("})";
+  return std::string("HTTP/1.1 ") + status_line +
+         "\r\nContent-Type: application/problem+json\r\nConnection: close\r\n" +
+         (status == 503 ? "Retry-After: 2\r\n" : "") +
+         "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+}
+
 void refuse(socket_t sock, int cap) {
-  const std::string body =
-      R"({"type":"/v1/problems/too-many-connections","title":"Too many connections from one address","status":503,"detail":"this address holds )" +
-      std::to_string(cap) +
-      R"( connections, the service's limit per client; close some and retry"})";
-  const std::string head =
-      "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/problem+json\r\n"
-      "Retry-After: 2\r\nConnection: close\r\nContent-Length: " +
-      std::to_string(body.size()) + "\r\n\r\n";
-  const std::string all = head + body;
-  ::send(sock, all.data(), all.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+  send_all(sock, problem_response("503 Service Unavailable", "too-many-connections",
+                                  "Too many connections from one address", 503,
+                                  "this address holds " + std::to_string(cap) +
+                                      " connections, the service's limit per client; close "
+                                      "some and retry"));
 }
 
 }  // namespace
 
+// A connection between requests, or handed to the pool with a request's headers.
+struct GuardedServer::Connection {
+  socket_t sock = INVALID_SOCKET;
+  std::string address;
+  std::string buffer;              ///< bytes read, not yet given to the parser
+  size_t requests_left = 0;        ///< keep-alive allowance
+  Clock::time_point deadline{};    ///< closed when the gate still holds it by then
+  bool receiving_headers = false;  ///< deadline is the header deadline, not idle
+};
+
+// The listen loop's thread pool, wrapped so that the gate starts with it and is stopped
+// before the pool shuts down (the gate must not hand work to a pool that is gone).
+class GuardedServer::GatedPool : public httplib::TaskQueue {
+ public:
+  GatedPool(GuardedServer& server, httplib::TaskQueue* inner) : server_(server), inner_(inner) {
+    server_.start_gate(this);
+  }
+  void enqueue(std::function<void()> fn) override { inner_->enqueue(std::move(fn)); }
+  void shutdown() override {
+    server_.stop_gate();
+    inner_->shutdown();
+  }
+
+ private:
+  GuardedServer& server_;
+  std::unique_ptr<httplib::TaskQueue> inner_;
+};
+
+GuardedServer::GuardedServer(ConnectionLimits limits) : limits_(limits) {}
+
+GuardedServer::~GuardedServer() {
+  stop_gate();
+}
+
 bool GuardedServer::bind_port(const std::string& host, int port) {
   if (!bind_to_port(host, port)) return false;
-  raise_backlog();
+  after_bind();
   return true;
 }
 
 int GuardedServer::bind_any_port(const std::string& host) {
   const int port = bind_to_any_port(host);
-  if (port > 0) raise_backlog();
+  if (port > 0) after_bind();
   return port;
 }
 
-void GuardedServer::raise_backlog() {
+void GuardedServer::after_bind() {
   // listen() again on a listening socket only changes its backlog (Linux, BSD).
   ::listen(svr_sock_, limits_.listen_backlog);
+  auto make_pool = new_task_queue;  // the pool HttpApi::install sized
+  new_task_queue = [this, make_pool] { return new GatedPool(*this, make_pool()); };
 }
 
 long GuardedServer::refused_connections() const {
@@ -181,37 +205,165 @@ bool GuardedServer::admit(const std::string& address) {
   return true;
 }
 
-void GuardedServer::release(const std::string& address) {
-  std::lock_guard lock(mutex_);
-  auto it = open_by_address_.find(address);
-  if (it != open_by_address_.end() && --it->second <= 0) open_by_address_.erase(it);
+void GuardedServer::finish(Connection& c) {
+  {
+    std::lock_guard lock(mutex_);
+    auto it = open_by_address_.find(c.address);
+    if (it != open_by_address_.end() && --it->second <= 0) open_by_address_.erase(it);
+  }
+  ::shutdown(c.sock, SHUT_RDWR);
+  ::close(c.sock);
+  c.sock = INVALID_SOCKET;
 }
 
+// Runs on a pooled thread for each accepted socket: admit it and hand it to the gate.
 bool GuardedServer::process_and_close_socket(socket_t sock) {
-  const std::string address = peer_address(sock);
-  bool ok = false;
-  if (!admit(address)) {
+  auto c = std::make_shared<Connection>();
+  c->sock = sock;
+  c->address = peer_address(sock);
+  if (!admit(c->address)) {
     refuse(sock, limits_.max_connections_per_client);
-  } else {
-    DeadlineStream stream(sock, millis(read_timeout_sec_, read_timeout_usec_),
-                          millis(write_timeout_sec_, write_timeout_usec_),
-                          limits_.header_timeout_s);
-    // The library's keep-alive loop: at most keep_alive_max_count_ requests, each within
-    // keep_alive_timeout_sec_ of the previous one, until the server stops.
-    for (size_t left = keep_alive_max_count_; left > 0 && svr_sock_ != INVALID_SOCKET; --left) {
-      if (!stream.has_buffered() &&
-          !wait_for(sock, POLLIN, static_cast<int>(keep_alive_timeout_sec_ * 1000)))
-        break;
-      stream.begin_request();
-      bool closed = false;
-      ok = process_request(stream, left == 1, closed, nullptr);
-      if (!ok || closed) break;
-    }
-    release(address);
+    ::shutdown(sock, SHUT_RDWR);
+    ::close(sock);
+    return false;
   }
-  ::shutdown(sock, SHUT_RDWR);
-  ::close(sock);
-  return ok;
+  c->requests_left = keep_alive_max_count_;
+  park(std::move(c));
+  return true;
+}
+
+// One request on a pooled thread, its headers already read; then back to the gate.
+void GuardedServer::serve(const std::shared_ptr<Connection>& c) {
+  BufferedStream stream(c->sock, std::move(c->buffer),
+                        millis(read_timeout_sec_, read_timeout_usec_),
+                        millis(write_timeout_sec_, write_timeout_usec_));
+  bool closed = false;
+  const bool ok = process_request(stream, c->requests_left == 1, closed, nullptr);
+  --c->requests_left;
+  if (!ok || closed || c->requests_left == 0 || svr_sock_ == INVALID_SOCKET) {
+    finish(*c);
+    return;
+  }
+  c->buffer = stream.take_unread();
+  park(c);
+}
+
+void GuardedServer::park(std::shared_ptr<Connection> c) {
+  const auto now = Clock::now();
+  c->receiving_headers = !c->buffer.empty();
+  c->deadline = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                          c->receiving_headers ? limits_.header_timeout_s
+                                               : static_cast<double>(keep_alive_timeout_sec_)));
+  std::lock_guard lock(gate_mutex_);
+  if (!gate_running_) {
+    finish(*c);
+    return;
+  }
+  arriving_.push_back(std::move(c));
+  const char wake = 1;
+  (void)!::write(wake_[1], &wake, 1);
+}
+
+void GuardedServer::start_gate(httplib::TaskQueue* pool) {
+  std::lock_guard lock(gate_mutex_);
+  if (gate_running_) return;
+  if (::pipe2(wake_, O_NONBLOCK | O_CLOEXEC) != 0) wake_[0] = wake_[1] = -1;
+  pool_ = pool;
+  gate_running_ = true;
+  gate_ = std::thread([this] { gate_loop(); });
+}
+
+void GuardedServer::stop_gate() {
+  {
+    std::lock_guard lock(gate_mutex_);
+    if (!gate_running_) return;
+    gate_running_ = false;
+    const char wake = 1;
+    (void)!::write(wake_[1], &wake, 1);
+  }
+  if (gate_.joinable()) gate_.join();
+  std::lock_guard lock(gate_mutex_);
+  for (auto& c : arriving_) finish(*c);
+  arriving_.clear();
+  pool_ = nullptr;
+  for (int& fd : wake_) {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+}
+
+// The gate: polls every parked connection, reads what arrives, hands a connection whose
+// request headers are complete to the pool, and closes those past their deadline.
+void GuardedServer::gate_loop() {
+  std::vector<std::shared_ptr<Connection>> parked;
+  std::vector<pollfd> fds;
+  for (;;) {
+    {
+      std::lock_guard lock(gate_mutex_);
+      if (!gate_running_) break;
+      for (auto& c : arriving_) parked.push_back(std::move(c));
+      arriving_.clear();
+    }
+    auto now = Clock::now();
+    // A pipelined request may be complete already; otherwise wait for bytes.
+    int timeout_ms = 1000;
+    fds.assign(1, pollfd{wake_[0], POLLIN, 0});
+    for (const auto& c : parked) {
+      if (headers_complete(c->buffer)) timeout_ms = 0;
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(c->deadline - now).count();
+      timeout_ms = static_cast<int>(std::clamp<long long>(left, 0, timeout_ms));
+      fds.push_back(pollfd{c->sock, POLLIN, 0});
+    }
+    const int r = ::poll(fds.data(), fds.size(), timeout_ms);
+    if (r < 0 && errno != EINTR) break;
+    if (fds[0].revents & POLLIN) {
+      char drain[64];
+      while (::read(wake_[0], drain, sizeof drain) > 0) {
+      }
+    }
+    now = Clock::now();
+    std::vector<std::shared_ptr<Connection>> ready;
+    size_t kept = 0;
+    for (size_t i = 0; i < parked.size(); ++i) {
+      auto& c = parked[i];
+      bool gone = false;
+      if (fds[i + 1].revents & (POLLIN | POLLHUP | POLLERR)) {
+        char chunk[4096];
+        const ssize_t n = ::recv(c->sock, chunk, sizeof chunk, MSG_DONTWAIT);
+        if (n > 0) {
+          if (!c->receiving_headers) {
+            c->receiving_headers = true;
+            c->deadline = now + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(limits_.header_timeout_s));
+          }
+          c->buffer.append(chunk, static_cast<size_t>(n));
+        } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
+          gone = true;  // the client closed it
+        }
+      }
+      if (!gone && headers_complete(c->buffer)) {
+        ready.push_back(std::move(c));
+        continue;
+      }
+      if (!gone && c->buffer.size() > limits_.max_header_bytes) {
+        send_all(c->sock,
+                 problem_response("431 Request Header Fields Too Large", "headers-too-large",
+                                  "Request headers too large", 431,
+                                  "a request's headers may hold at most " +
+                                      std::to_string(limits_.max_header_bytes) + " bytes"));
+        gone = true;
+      }
+      if (gone || now >= c->deadline) {
+        finish(*c);  // past the header deadline, or idle beyond the keep-alive timeout
+        continue;
+      }
+      parked[kept++] = std::move(c);
+    }
+    parked.resize(kept);
+    for (auto& c : ready) pool_->enqueue([this, c] { serve(c); });
+  }
+  for (auto& c : parked) finish(*c);
 }
 
 }  // namespace shearcell::server

@@ -77,5 +77,44 @@ TEST(KillAndRead, FramesReportedBeforeSigkillAreComplete) {
   H5Fclose(g);
 }
 
+// A resume reopens the file for writing (H5Fopen, outside SWMR) before it starts SWMR
+// writing; a SIGKILL in between leaves the superblock marked "open for writing" without
+// the SWMR mark, and then no reader opens the file, not even a SWMR one. The daemon's next
+// resume read the file back first and failed the job "internal" (found by
+// tests/reliability/crash_consistency.py). clear_open_mark makes it readable again.
+TEST(KillAndRead, AWriterKilledWhileReopeningLeavesAFileTheResumeCanRead) {
+  TempDir dir;
+  const std::string path = dir.file("reopened.h5");
+  const pid_t writer = fork();
+  ASSERT_GE(writer, 0);
+  if (writer == 0) {
+    execl(SHEARCELL_FRAME_WRITER_HELPER, SHEARCELL_FRAME_WRITER_HELPER, path.c_str(),
+          "lees_edwards", "5", "16", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(writer, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const pid_t reopener = fork();
+  ASSERT_GE(reopener, 0);
+  if (reopener == 0) {
+    // What reopen_for_resume does first; then the process dies before start_swmr_write.
+    const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
+    _exit(f >= 0 ? 0 : 1);
+  }
+  waitpid(reopener, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_THROW(read_trajectory_frame(path, -1), IoError) << "the mark is not set: no test";
+
+  TrajectoryWriter::clear_open_mark(path);
+  const Snapshot last = read_trajectory_frame(path, -1);
+  EXPECT_EQ(last.discs.size(), 16u);
+  auto resumed = TrajectoryWriter::reopen_for_resume(path, 5, 0);
+  EXPECT_EQ(resumed->frames_written(), 5);
+  resumed->close();
+}
+
 }  // namespace
 }  // namespace shearcell::io

@@ -109,8 +109,12 @@ void RunRecorder::on_start(const RunInfo& info) {
     if (m.options.resume_from) {
       const RunCursor& c = *m.options.resume_from;
       // The analysis starts empty in this process: give it what was logged before the
-      // checkpoint, read back before the writer reopens the file.
-      if (m.analysis) m.refeed_analysis(path, c);
+      // checkpoint, read back before the writer reopens the file. A process killed while it
+      // reopened the file left it marked open for writing, which no reader opens: clear it.
+      if (m.analysis) {
+        TrajectoryWriter::clear_open_mark(path);
+        m.refeed_analysis(path, c);
+      }
       m.writer = TrajectoryWriter::reopen_for_resume(path, c.frames_written, c.observables_written);
     } else {
       TrajectoryHeader h;

@@ -53,13 +53,13 @@ std::vector<std::string> tensor_names() {
 
 bool dimensionless(const std::string& name) {
   static const char* const names[] = {
-      "q_over_p",          "mu_star",         "mu_star_bulk",
-      "anisotropy",        "coordination",    "coordination_no_rattlers",
-      "coordination_free", "solid_fraction",  "void_ratio",
-      "inertial_number",   "strain",          "blocked_fraction",
-      "sliding_fraction",  "pressure_error",  "fabric",
+      "q_over_p",          "mu_star",          "mu_star_bulk",
+      "anisotropy",        "coordination",     "coordination_no_rattlers",
+      "coordination_free", "solid_fraction",   "void_ratio",
+      "inertial_number",   "strain",           "blocked_fraction",
+      "sliding_fraction",  "pressure_error",   "fabric",
       "stage_index",       "anisotropy_angle", "solid_fraction_bulk",
-      "max_overlap",       "mean_overlap",    "large_overlap_fraction"};
+      "max_overlap",       "mean_overlap",     "large_overlap_fraction"};
   return std::find(std::begin(names), std::end(names), name) != std::end(names);
 }
 
@@ -481,6 +481,12 @@ std::unique_ptr<TrajectoryWriter> TrajectoryWriter::reopen_for_resume(
   m.file.flush();
   m.file.start_swmr_write();
   return w;
+}
+
+void TrajectoryWriter::clear_open_mark(const std::string& path) {
+  H5ErrorContext ctx(path, "trajectory");
+  H5File file = H5File::open(ctx, H5File::Access::read_write);  // clears the mark
+  file.close();  // a file opened without SWMR closes with a clean superblock
 }
 
 TrajectoryWriter::~TrajectoryWriter() {

@@ -1,16 +1,26 @@
 // The HTTP server with the protections cpp-httplib 0.11.4 lacks against slow and hostile
-// clients (its timeouts are per read, so a client sending one byte a second holds a
-// pooled thread forever): a deadline for a request's headers, a cap on the connections
-// of one client address, and a listen backlog that absorbs bursts (the library's is 5).
-// It replaces the library's per-connection loop (the same keep-alive rules) and hands
-// each request to the library's own parser and router (Server::process_request).
+// clients (its timeouts are per read, and each connection holds a pooled thread while it
+// waits, so a client sending one byte a second holds a thread forever, and as many such
+// clients as threads take the API down):
+//  - a header gate: one thread polls every connection that is between requests (new,
+//    idle keep-alive, or sending its headers) and gathers each request's headers; only a
+//    request whose headers are complete takes a pooled thread, so slow or idle clients
+//    hold none, however many they are;
+//  - a deadline for a request's headers (from its first byte), and the keep-alive rules
+//    of the library (5 s idle, 100 requests), both enforced by the gate;
+//  - a cap on the connections of one client address, and a listen backlog that absorbs
+//    bursts (the library's is 5).
+// Each request then goes to the library's own parser and router (Server::process_request).
 #pragma once
 
 #include <httplib.h>
 
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace shearcell::server {
 
@@ -18,27 +28,45 @@ struct ConnectionLimits {
   double header_timeout_s = 5;  ///< from the first byte of a request to its blank line
   int max_connections_per_client = 8;
   int listen_backlog = 1024;
+  std::size_t max_header_bytes = 64 * 1024;  ///< beyond: 431, closed
 };
 
 class GuardedServer : public httplib::Server {
  public:
-  explicit GuardedServer(ConnectionLimits limits) : limits_(limits) {}
-  /// Binds like bind_to_port / bind_to_any_port and raises the listen backlog.
+  explicit GuardedServer(ConnectionLimits limits);
+  ~GuardedServer() override;
+  /// Binds like bind_to_port / bind_to_any_port and raises the listen backlog. Call after
+  /// the routes and the thread pool are set (HttpApi::install).
   bool bind_port(const std::string& host, int port);
   int bind_any_port(const std::string& host);
   /// Connections refused so far because their address held the cap.
   long refused_connections() const;
 
+  struct Connection;  // a client connection between the gate and the pool
+
  private:
+  class GatedPool;
   bool process_and_close_socket(socket_t sock) override;
-  void raise_backlog();
+  void after_bind();
   bool admit(const std::string& address);
-  void release(const std::string& address);
+  void finish(Connection& c);
+  void serve(const std::shared_ptr<Connection>& c);
+  void park(std::shared_ptr<Connection> c);
+  void start_gate(httplib::TaskQueue* pool);
+  void stop_gate();
+  void gate_loop();
 
   const ConnectionLimits limits_;
   mutable std::mutex mutex_;
   std::map<std::string, int> open_by_address_;
   long refused_ = 0;
+
+  std::mutex gate_mutex_;
+  std::vector<std::shared_ptr<Connection>> arriving_;  ///< parked, not yet polled
+  bool gate_running_ = false;
+  httplib::TaskQueue* pool_ = nullptr;  ///< the listen loop's, while the gate runs
+  std::thread gate_;
+  int wake_[2] = {-1, -1};
 };
 
 }  // namespace shearcell::server

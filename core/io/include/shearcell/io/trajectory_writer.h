@@ -51,6 +51,11 @@ class TrajectoryWriter {
   static std::unique_ptr<TrajectoryWriter> reopen_for_resume(const std::string& path,
                                                              std::int64_t frames_kept,
                                                              std::int64_t observables_kept);
+  /// Opens `path` for writing and closes it again, which clears the "open for writing"
+  /// mark a writer killed outside SWMR mode leaves in the superblock (between
+  /// reopen_for_resume's open and its start of SWMR writing): no reader, not even a SWMR
+  /// one, opens such a file until then. A resume calls this before it reads the file back.
+  static void clear_open_mark(const std::string& path);
   ~TrajectoryWriter();
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;

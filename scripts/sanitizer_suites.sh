@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# CI's sanitizer builds (issue 14): the core, JSON, analysis and I/O suites under
+# ASan+UBSan (build-asan/, without the server), and the server suite under TSan
+# (build-tsan/). Any report fails the run: UBSan halts on the first error, ASan and TSan
+# exit non-zero. Suppressions, each with its reason: tests/sanitizers/*.supp.
+# BUILD_ROOT (default .) holds the two build dirs; prints each step's seconds.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=${BUILD_ROOT:-.}
+jobs=$(nproc)
+supp=$PWD/tests/sanitizers
+step() {  # step NAME COMMAND...: runs and times one step
+  local name=$1 t0=$SECONDS
+  shift
+  "$@"
+  echo "sanitizers: $name took $((SECONDS - t0)) s"
+}
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+
+asan=$root/build-asan
+step "ASan+UBSan configure+build" bash -c "cmake -S . -B '$asan' -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DSHEARCELL_SANITIZE=address,undefined -DSHEARCELL_WITH_SERVER=OFF \
+  -DSHEARCELL_WERROR='${SHEARCELL_WERROR:-OFF}' >/dev/null && \
+  cmake --build '$asan' -j$jobs --target core_tests json_tests io_tests analysis_tests shearcell \
+  io_frame_writer_helper"
+step "ASan+UBSan tests" ctest --test-dir "$asan" --output-on-failure -j"$jobs" --timeout 900
+
+tsan=$root/build-tsan
+step "TSan configure+build" bash -c "cmake -S . -B '$tsan' -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DSHEARCELL_SANITIZE=thread -DSHEARCELL_WERROR='${SHEARCELL_WERROR:-OFF}' >/dev/null && \
+  cmake --build '$tsan' -j$jobs --target server_tests"
+step "TSan server tests" ctest --test-dir "$tsan" --output-on-failure -j"$jobs" --timeout 900 \
+  -L server -E 'end_to_end|openapi'
