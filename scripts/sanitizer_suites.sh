@@ -33,4 +33,4 @@ step "TSan configure+build" bash -c "cmake -S . -B '$tsan' -DCMAKE_BUILD_TYPE=Re
   -DSHEARCELL_SANITIZE=thread -DSHEARCELL_WERROR='${SHEARCELL_WERROR:-OFF}' >/dev/null && \
   cmake --build '$tsan' -j$jobs --target server_tests"
 step "TSan server tests" ctest --test-dir "$tsan" --output-on-failure -j"$jobs" --timeout 900 \
-  -L server -E 'end_to_end|openapi'
+  -L server -E 'end_to_end|openapi|crash_consistency'

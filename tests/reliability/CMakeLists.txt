@@ -3,7 +3,7 @@
 if(TARGET shearcelld AND EXISTS /usr/bin/python3)
   add_test(NAME reliability_crash_consistency
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/crash_consistency.py --kills 8
-            --seed 8 --max-round-s 1.0 --daemon $<TARGET_FILE:shearcelld>
+            --seed 8 --max-round-s 0.8 --submit-gap-s 0.8 --daemon $<TARGET_FILE:shearcelld>
             --drain-timeout-s 90)
   set_tests_properties(reliability_crash_consistency PROPERTIES TIMEOUT 180 LABELS server)
 endif()
