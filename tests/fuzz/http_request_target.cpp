@@ -8,6 +8,7 @@
 #include <httplib.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -86,6 +87,12 @@ struct FuzzedService {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     config.data_dir = dir.string();
+    // The service lives until the process exits; its store goes with it.
+    static std::string store_dir = dir.string();
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(store_dir, ec);
+    });
     config.token = kToken;
     config.max_queue = 8;
     config.max_streams = 2;
