@@ -15,3 +15,13 @@ int scene_codec_input(const std::uint8_t* data, std::size_t size);
 int http_request_input(const std::uint8_t* data, std::size_t size);
 
 }  // namespace shearcell::fuzz
+
+/// The libFuzzer entry point for one target body, in the fuzz builds only.
+#ifdef SHEARCELL_FUZZ_ENTRY
+#define SHEARCELL_FUZZ_TARGET(body)                                                   \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
+    return body(data, size);                                                          \
+  }
+#else
+#define SHEARCELL_FUZZ_TARGET(body)
+#endif

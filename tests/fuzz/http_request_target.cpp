@@ -127,8 +127,4 @@ int http_request_input(const std::uint8_t* data, std::size_t size) {
 
 }  // namespace shearcell::fuzz
 
-#ifdef SHEARCELL_FUZZ_ENTRY
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return shearcell::fuzz::http_request_input(data, size);
-}
-#endif
+SHEARCELL_FUZZ_TARGET(shearcell::fuzz::http_request_input)

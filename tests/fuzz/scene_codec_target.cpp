@@ -43,8 +43,4 @@ int scene_codec_input(const std::uint8_t* data, std::size_t size) {
 
 }  // namespace shearcell::fuzz
 
-#ifdef SHEARCELL_FUZZ_ENTRY
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return shearcell::fuzz::scene_codec_input(data, size);
-}
-#endif
+SHEARCELL_FUZZ_TARGET(shearcell::fuzz::scene_codec_input)

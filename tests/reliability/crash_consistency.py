@@ -114,10 +114,19 @@ class Ledger:
         self.jobs = {}          # request name -> acknowledged job id
         self.job_bodies = {}    # request name -> (key, body) of a submission in flight
         self.job_refused = set()
+        self.refusals = {}      # "status type" -> count, for the report
         self.sweeps = {}        # request tag -> (sweep id, number of values)
         self.sweeps_in_flight = set()
         self.sweeps_refused = set()
         self.counter = 0
+
+    def count_refusal(self, status, raw):  # called with the lock held
+        try:
+            kind = json.loads(raw).get("type", "").rsplit("/", 1)[-1]
+        except ValueError:
+            kind = "?"
+        key = f"{status} {kind}"
+        self.refusals[key] = self.refusals.get(key, 0) + 1
 
     def next_name(self, kind):
         with self.lock:
@@ -142,6 +151,7 @@ def submit_job(port, ledger, name, key, body):
             ledger.jobs[name] = json.loads(raw)["id"]
         else:
             ledger.job_refused.add(name)
+            ledger.count_refusal(status, raw)
         ledger.job_bodies.pop(name, None)
     return True
 
@@ -163,6 +173,7 @@ def submit_sweep(port, ledger, base, rng):
             ledger.sweeps[tag] = (json.loads(raw)["id"], len(values))
         else:
             ledger.sweeps_refused.add(tag)
+            ledger.count_refusal(status, raw)
 
 
 def client_loop(port, ledger, base, rng, stop, gap_s):
@@ -400,7 +411,7 @@ def main():
     print(f"sweeps: {len(ledger.sweeps)} acknowledged, {len(unacked_sweeps)} stored while their "
           f"request was in flight at a kill (allowed), {len(ledger.sweeps_in_flight)} in flight")
     print(f"refused submissions (4xx/503): {len(ledger.job_refused)} jobs, "
-          f"{len(ledger.sweeps_refused)} sweeps; none left anything: "
+          f"{len(ledger.sweeps_refused)} sweeps ({ledger.refusals}); none left anything: "
           f"{not any('refused' in p for p in problems)}")
     lost = [p for p in problems if "lost" in p]
     print(f"lost: {len(lost)}; violations: {len(problems)}")

@@ -16,6 +16,7 @@
 #include <cstring>
 #include <set>
 
+#include "loopback_client.h"
 #include "service_fixture.h"
 #include "shearcell/server/durable_file.h"
 
@@ -416,20 +417,8 @@ namespace {
 /// A connection from `source` (a loopback address) that sends a request line's first
 /// byte and then nothing: a slow client.
 int slow_connection(const std::string& source, int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in local{};
-  local.sin_family = AF_INET;
-  ::inet_pton(AF_INET, source.c_str(), &local.sin_addr);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&local), sizeof local);
-  sockaddr_in server{};
-  server.sin_family = AF_INET;
-  server.sin_port = htons(static_cast<std::uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &server.sin_addr);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&server), sizeof server) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  ::send(fd, "G", 1, MSG_NOSIGNAL);
+  const int fd = connect_from(source, port);
+  if (fd >= 0) ::send(fd, "G", 1, MSG_NOSIGNAL);
   return fd;
 }
 

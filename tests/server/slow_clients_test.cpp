@@ -10,28 +10,11 @@
 #include <atomic>
 #include <barrier>
 
+#include "loopback_client.h"
 #include "service_fixture.h"
 
 namespace shearcell::server::test {
 namespace {
-
-/// A TCP connection from `source` (a loopback address) to the daemon, or -1.
-int connect_from(const std::string& source, int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in local{};
-  local.sin_family = AF_INET;
-  ::inet_pton(AF_INET, source.c_str(), &local.sin_addr);
-  sockaddr_in server{};
-  server.sin_family = AF_INET;
-  server.sin_port = htons(static_cast<std::uint16_t>(port));
-  ::inet_pton(AF_INET, "127.0.0.1", &server.sin_addr);
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0 ||
-      ::connect(fd, reinterpret_cast<sockaddr*>(&server), sizeof server) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
 
 /// Sends `request` whole and returns the answer's status code, or -errno when the
 /// connection failed or was reset before an answer came.
@@ -76,8 +59,8 @@ TEST_F(SlowClients, SixtyFourSlowClientsFromSixteenAddressesDoNotDelayStatus) {
   for (int i = 0; i < 20; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     auto r = client()->Get(("/v1/jobs/" + id).c_str());
-    worst = std::max(
-        worst, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    worst = std::max(worst,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     ASSERT_TRUE(r) << "request " << i << ": " << httplib::to_string(r.error());
     EXPECT_EQ(r->status, 200);
   }
@@ -111,10 +94,11 @@ TEST_F(SlowClients, BurstOfTwoHundredConcurrentSubmissionsIsAnsweredWithoutReset
   config.max_connections_per_client = 8;
   start();
   const std::string scene = load_scene().dump();
-  const std::string request = "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\n"
-                              "Content-Type: application/json\r\nConnection: close\r\n"
-                              "Content-Length: " +
-                              std::to_string(scene.size()) + "\r\n\r\n" + scene;
+  const std::string request =
+      "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+      "Content-Type: application/json\r\nConnection: close\r\n"
+      "Content-Length: " +
+      std::to_string(scene.size()) + "\r\n\r\n" + scene;
   constexpr int kClients = 200;
   std::vector<int> status(kClients, 0);
   std::barrier start_line(kClients);
