@@ -22,6 +22,9 @@ run() {
   cp -n tests/fuzz/regressions/"$t"/* "$build/corpus/$t"/ 2>/dev/null || true
   # The corpus is the first directory (new inputs go there); max_len fits a scene request.
   local rc=0
+  # The HTTP target's job store lives in TMPDIR: in memory, job creation's fsyncs are cheap
+  # (5x the executions per second of /tmp on disk).
+  [[ -d /dev/shm ]] && export TMPDIR=/dev/shm
   "$build/bin/fuzz_$t" "$build/corpus/$t" -max_total_time="$seconds" -max_len=16384 \
     -timeout=20 -print_final_stats=1 -artifact_prefix="$build/findings/$t/" \
     >"$build/findings/$t.log" 2>&1 || rc=$?
