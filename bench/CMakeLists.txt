@@ -2,7 +2,7 @@ file(GLOB BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(b ${BENCHES})
   get_filename_component(name ${b} NAME_WE)
   add_executable(${name} ${b})
-  target_link_libraries(${name} PRIVATE shearcell_core shearcell_json shearcell_io shearcell_warnings)
+  target_link_libraries(${name} PRIVATE shearcell_core shearcell_json shearcell_run shearcell_warnings)
   target_compile_definitions(${name} PRIVATE SHEARCELL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
 

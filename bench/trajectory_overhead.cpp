@@ -18,8 +18,8 @@
 
 #include "bench_support.h"
 #include "shearcell/analysis/run_analysis.h"
-#include "shearcell/io/run_recorder.h"
 #include "shearcell/io/trajectory_writer.h"
+#include "shearcell/run/run_recorder.h"
 
 using namespace shearcell;
 
@@ -138,11 +138,11 @@ int main(int argc, char** argv) {
     for (int with_recorder = 0; with_recorder < 2; ++with_recorder) {
       Simulation sim(run, prepared.packing, false, engine);
       analysis::RunAnalysis analysis;
-      io::RecorderOptions ro;
+      run::RecorderOptions ro;
       ro.trajectory_path = path;
       ro.scene_json = text;
       CountFrames local;
-      io::RunRecorder recorder(run, ro, &local, &analysis);
+      run::RunRecorder recorder(run, ro, &local, &analysis);
       Timed timed(recorder);
       RunObserver none;
       const auto a = std::chrono::steady_clock::now();

@@ -15,5 +15,6 @@ target_link_libraries(shearcell_core PUBLIC shearcell_version)
 
 add_subdirectory(json)      # scene codec (nlohmann-json)
 add_subdirectory(analysis)  # critical state, distributions, fits
-add_subdirectory(io)        # trajectories, checkpoints, the run recorder (HDF5)
+add_subdirectory(io)        # trajectories and checkpoints (HDF5): the file formats
+add_subdirectory(run)       # make_simulation, the run recorder and the analysis feed
 add_subdirectory(cli)       # the `shearcell` command line

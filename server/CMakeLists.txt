@@ -4,7 +4,7 @@ list(FILTER SRC EXCLUDE REGEX ".*/main\\.cpp$")
 if(SRC)
   add_library(shearcell_server STATIC ${SRC})
   target_include_directories(shearcell_server PUBLIC include PRIVATE src)
-  target_link_libraries(shearcell_server PUBLIC shearcell_core shearcell_json shearcell_io shearcell_analysis PkgConfig::HTTPLIB Threads::Threads PRIVATE shearcell_warnings)
+  target_link_libraries(shearcell_server PUBLIC shearcell_core shearcell_json shearcell_run PkgConfig::HTTPLIB Threads::Threads PRIVATE shearcell_warnings)
   add_executable(shearcelld src/main.cpp)
   target_link_libraries(shearcelld PRIVATE shearcell_server shearcell_warnings)
   # What the Slurm executor runs on a compute node; built beside shearcelld, which finds it

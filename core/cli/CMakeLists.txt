@@ -1,5 +1,5 @@
 file(GLOB SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(SRC)
   add_executable(shearcell ${SRC})
-  target_link_libraries(shearcell PRIVATE shearcell_core shearcell_json shearcell_io shearcell_analysis shearcell_warnings)
+  target_link_libraries(shearcell PRIVATE shearcell_core shearcell_json shearcell_run shearcell_warnings)
 endif()

@@ -14,11 +14,11 @@
 #include "scene_file.h"
 #include "shearcell/analysis/run_analysis.h"
 #include "shearcell/io/checkpoint_file.h"
-#include "shearcell/io/run_recorder.h"
 #include "shearcell/io/trajectory_writer.h"
 #include "shearcell/json/scene_codec.h"
+#include "shearcell/run/run_recorder.h"
+#include "shearcell/run/simulation_factory.h"
 #include "signal_cancel.h"
-#include "simulation_setup.h"
 
 namespace shearcell::cli {
 
@@ -108,7 +108,9 @@ int run_command(const std::vector<std::string>& args) {
         return exit_usage;
       }
     }
-    sim = make_simulation(scene, options, resume);
+    sim = run::make_simulation(
+        scene, resume ? run::PackingSource::resuming(*resume) : run::PackingSource::of(scene),
+        options);
   } catch (const io::IoError& e) {
     std::fprintf(stderr, "shearcell: %s\n", e.what());
     return exit_io;
@@ -131,12 +133,12 @@ int run_command(const std::vector<std::string>& args) {
   ProgressBar bar(stderr, tty);
   RunMonitor monitor(bar, cancel, stop_after);
   analysis::RunAnalysis analysis(analysis::analysis_options_for(scene));
-  io::RecorderOptions rec;
+  run::RecorderOptions rec;
   rec.trajectory_path = *out;
   rec.checkpoint_path = checkpoint;
   rec.scene_json = file.text();
   if (resume) rec.resume_from = resume->cursor;
-  io::RunRecorder recorder(scene, rec, &monitor, &analysis);
+  run::RunRecorder recorder(scene, rec, &monitor, &analysis);
 
   const auto started = std::chrono::steady_clock::now();
   RunResult result;

@@ -7,7 +7,7 @@
 #include "exit_code.h"
 #include "scene_file.h"
 #include "shearcell/io/trajectory_writer.h"
-#include "simulation_setup.h"
+#include "shearcell/run/simulation_factory.h"
 
 namespace shearcell::cli {
 
@@ -28,7 +28,8 @@ int validate_command(const std::vector<std::string>& args) {
   const SceneFile file(cl.positionals()[0]);
   if (file.report_if_unusable()) return exit_usage;
   try {
-    const auto sim = make_simulation(file.scene(), EngineOptions{}, std::nullopt);
+    const auto sim =
+        run::make_simulation(file.scene(), run::PackingSource::of(file.scene()), EngineOptions{});
     if (const auto& f = sim->setup_failure()) {
       std::fprintf(stderr, "%s: %s: %s%s%s\n", file.path().c_str(), f->kind.c_str(),
                    f->message.c_str(), f->hint.empty() ? "" : "; ", f->hint.c_str());

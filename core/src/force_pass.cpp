@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "shearcell/scene_rules.h"
+
 namespace shearcell {
 
 namespace {
@@ -11,7 +13,7 @@ void assign(laws::LudingSpring& spring, const SpringLaw& law) {
   spring.k = law.stiffness;
   spring.gamma = law.damping;
   spring.mu_s = law.mu_static;
-  spring.mu_d = law.mu_dynamic;
+  spring.mu_d = dynamic_friction(law);
 }
 
 }  // namespace

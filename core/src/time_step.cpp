@@ -6,6 +6,8 @@
 #include <numbers>
 #include <vector>
 
+#include "shearcell/scene_rules.h"
+
 namespace shearcell {
 
 namespace {
@@ -75,15 +77,20 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
   double k_eff = law.stiffness;
   std::optional<double> overlap = scene.integration.characteristic_overlap;
   if (law.model == NormalModel::hertz) {
-    if (!overlap) {
-      // h* from k_n sqrt(R_ij) h*^{3/2} = F*, F* from the confining load or the fastest impact.
-      double force = 0;
-      if (scene.boundary.confining_pressure)
+    // h* from k_n sqrt(R_ij) h*^{3/2} = F*, F* from the confining load or the fastest impact.
+    double force = 0;
+    switch (hertz_overlap_source(scene, speed_max)) {
+      case HertzOverlapSource::confining_pressure:
         force = *scene.boundary.confining_pressure * 2 * r_max;
-      else if (speed_max > 0)
+        break;
+      case HertzOverlapSource::impact_speed:
         force = m_ij * (2 * speed_max) * (2 * speed_max) / r_min;
-      if (force > 0) overlap = std::pow(force / (law.stiffness * std::sqrt(r_ij)), 2.0 / 3.0);
+        break;
+      case HertzOverlapSource::characteristic_overlap:
+      case HertzOverlapSource::none:
+        break;
     }
+    if (force > 0) overlap = std::pow(force / (law.stiffness * std::sqrt(r_ij)), 2.0 / 3.0);
     if (overlap) {
       k_eff = 1.5 * law.stiffness * std::sqrt(r_ij * *overlap);
       choice.characteristic_overlap_ratio = *overlap / r_ij;
@@ -117,7 +124,7 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
     choice.dt = *scene.integration.dt;
     return choice;
   }
-  const double fraction = scene.integration.dt_fraction.value_or(0.02);
+  const double fraction = scene.integration.dt_fraction.value_or(kDefaultDtFraction);
   if (!can_estimate) {
     choice.failure = Failure{
         "invalid_scene",

@@ -127,45 +127,27 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
     return p;
   };
   if (!doc.is_object()) return invalid({{prefix, "must be a JSON object (a scene)"}});
-  // Limits first, with their names: they are configuration, not scene mistakes.
-  if (doc.contains("particles") && doc["particles"].is_object()) {
-    const auto& particles = doc["particles"];
-    if (particles.contains("count") && particles["count"].is_number() &&
-        particles["count"].get<double>() > static_cast<double>(config_.max_particles)) {
-      return limit_problem(
-          "max_particles", config_.max_particles, prefix + "/particles/count",
-          "at most " + std::to_string(config_.max_particles) + " particles (--max-particles)");
-    }
-    if (particles.contains("discs") && particles["discs"].is_array() &&
-        particles["discs"].size() > static_cast<std::size_t>(config_.max_particles)) {
-      return limit_problem(
-          "max_particles", config_.max_particles, prefix + "/particles/discs",
-          "at most " + std::to_string(config_.max_particles) + " particles (--max-particles)");
-    }
-    if (particles.contains("from_file")) {
-      return invalid({{prefix + "/particles/from_file",
-                       "not accepted by the service (it names a server file); use from_job"}});
-    }
-  }
-  if (doc.contains("protocol") && doc["protocol"].is_array()) {
-    for (std::size_t i = 0; i < doc["protocol"].size(); ++i) {
-      const auto& st = doc["protocol"][i];
-      if (!st.is_object()) continue;
-      for (const char* key : {"steps", "max_steps"}) {
-        if (st.contains(key) && st[key].is_number() &&
-            st[key].get<double>() > static_cast<double>(config_.max_steps)) {
-          return limit_problem(
-              "max_steps", config_.max_steps, prefix + "/protocol/" + std::to_string(i) + "/" + key,
-              "at most " + std::to_string(config_.max_steps) + " steps per stage (--max-steps)");
-        }
-      }
-    }
+  if (doc.contains("particles") && doc["particles"].is_object() &&
+      doc["particles"].contains("from_file")) {
+    return invalid({{prefix + "/particles/from_file",
+                     "not accepted by the service (it names a server file); use from_job"}});
   }
   json::SceneLimits limits;
   limits.max_particles = config_.max_particles;
   limits.max_steps = config_.max_steps;
   json::ParsedScene parsed = json::parse_scene(doc, limits);
   if (!parsed.errors.empty() || !parsed.scene) {
+    // Limits first, with their names: they are configuration, not scene mistakes.
+    for (const auto& e : parsed.errors) {
+      if (e.kind == SceneErrorKind::particle_limit)
+        return limit_problem(
+            "max_particles", config_.max_particles, prefix + e.pointer,
+            "at most " + std::to_string(config_.max_particles) + " particles (--max-particles)");
+      if (e.kind == SceneErrorKind::step_limit)
+        return limit_problem(
+            "max_steps", config_.max_steps, prefix + e.pointer,
+            "at most " + std::to_string(config_.max_steps) + " steps per stage (--max-steps)");
+    }
     std::vector<ProblemFieldError> errors;
     for (const auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.detail});
     if (errors.empty()) errors.push_back({prefix, "the scene could not be read"});
@@ -187,8 +169,9 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
     std::error_code ec;
     if (!std::filesystem::exists(ckpt, ec))
       return invalid({{ptr, "job " + src + " has no final checkpoint"}});
-    out.packing_path = ckpt;
-    out.scene.particles.from_file = ckpt;
+    // With a frame, the packing is that frame of the job's trajectory (fresh springs).
+    out.packing_path = out.scene.particles.frame ? store_.job_file(src, "trajectory.h5") : ckpt;
+    out.scene.particles.from_file = out.packing_path;
   }
   return std::nullopt;
 }

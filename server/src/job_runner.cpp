@@ -10,9 +10,10 @@
 
 #include "shearcell/analysis/run_analysis.h"
 #include "shearcell/io/checkpoint_file.h"
-#include "shearcell/io/run_recorder.h"
 #include "shearcell/io/trajectory_writer.h"
 #include "shearcell/json/scene_codec.h"
+#include "shearcell/run/run_recorder.h"
+#include "shearcell/run/simulation_factory.h"
 #include "shearcell/server/durable_file.h"
 
 namespace shearcell::server {
@@ -30,7 +31,7 @@ Failure make_failure(std::string kind, std::string message, std::string hint = {
 // through the recorder), then tells the service.
 class ForwardingObserver : public RunObserver {
  public:
-  ForwardingObserver(const JobSpec& spec, io::RunRecorder& recorder, JobListener& listener,
+  ForwardingObserver(const JobSpec& spec, run::RunRecorder& recorder, JobListener& listener,
                      CancelToken& cancel, std::int64_t skip)
       : id_(spec.id),
         spec_(spec),
@@ -119,7 +120,7 @@ class ForwardingObserver : public RunObserver {
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_disk_check_ = started_;
   std::optional<Failure> limit_failure_;
-  io::RunRecorder& recorder_;
+  run::RunRecorder& recorder_;
   JobListener& listener_;
   CancelToken& cancel_;
   std::int64_t skip_;
@@ -155,7 +156,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
     options.checkpoint_on_cancel = true;
 
     std::unique_ptr<Simulation> sim;
-    io::RecorderOptions rec;
+    run::RecorderOptions rec;
     rec.trajectory_path = trajectory;
     rec.checkpoint_path = checkpoint;
     rec.scene_json = spec.scene_json;
@@ -172,7 +173,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
                                    "resubmit the scene");
         return out;
       }
-      sim = Simulation::resume(spec.scene, snap, options);
+      sim = run::make_simulation(spec.scene, run::PackingSource::resuming(snap), options);
       rec.resume_from = snap.cursor;
       const std::int64_t kept = snap.cursor.observables_written;
       skip = std::max<std::int64_t>(0, spec.logged_observables - kept);
@@ -188,12 +189,8 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
         skip = spec.logged_observables;
         listener.on_log(spec.id, "no checkpoint: restarted from the beginning");
       }
-      if (!spec.packing_path.empty()) {
-        Snapshot packing = io::read_checkpoint(spec.packing_path);
-        sim = std::make_unique<Simulation>(spec.scene, packing, false, options);
-      } else {
-        sim = std::make_unique<Simulation>(spec.scene, options);
-      }
+      // particles.from_job was resolved to particles.from_file (spec.packing_path).
+      sim = run::make_simulation(spec.scene, run::PackingSource::of(spec.scene), options);
     }
     if (!sim) {
       out.failure = make_failure("internal", "the engine did not build the simulation");
@@ -204,7 +201,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
       return out;
     }
     listener.on_started(spec.id, live);
-    io::RunRecorder recorder(spec.scene, rec, nullptr, live.get());
+    run::RunRecorder recorder(spec.scene, rec, nullptr, live.get());
     ForwardingObserver observer(spec, recorder, listener, cancel, skip);
     RunResult result = sim->run(observer, cancel);
     recorder.finish();

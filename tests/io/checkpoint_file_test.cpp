@@ -135,15 +135,15 @@ TEST(Checkpoint, ContactForceStateRoundTripsExactlyAndIsOptional) {
   write_checkpoint(path, s, "{}");
   EXPECT_FALSE(read_checkpoint_contact_forces(path)) << "none written: none read";
 
-  analysis::ContactForceState st;
+  ContactForceState st;
   st.items_per_chunk = 4;
-  const std::size_t n = 3, kinds = analysis::ContactForceState::kKinds;
+  const std::size_t n = 3, kinds = ContactForceState::kKinds;
   for (std::size_t k = 0; k < n; ++k) {
     st.strain_begin.push_back(awkward(k, 1));
     st.strain_end.push_back(awkward(k, 2));
     st.items.push_back(static_cast<std::int64_t>(k + 1));
   }
-  for (std::size_t k = 0; k < n * kinds * analysis::ContactForceState::kBins; ++k)
+  for (std::size_t k = 0; k < n * kinds * ContactForceState::kBins; ++k)
     st.counts.push_back(static_cast<std::int64_t>(k * 7919 % 1000003) + (std::int64_t{1} << 40));
   for (std::size_t k = 0; k < n * kinds; ++k) {
     st.totals.push_back(std::int64_t{1} << 50);
@@ -160,11 +160,11 @@ TEST(Checkpoint, ContactForceStateRoundTripsExactlyAndIsOptional) {
   expect_identical(s, read_checkpoint(path));  // the snapshot is untouched by it
 
   // No chunks yet (a checkpoint before the first shear output) is a state too.
-  const analysis::ContactForceState none;
+  const ContactForceState none;
   write_checkpoint(path, s, "{}", &none);
   const auto empty = read_checkpoint_contact_forces(path);
   ASSERT_TRUE(empty);
-  EXPECT_EQ(*empty, analysis::ContactForceState{});
+  EXPECT_EQ(*empty, ContactForceState{});
 }
 
 TEST(Checkpoint, ATrajectoryIsNotACheckpoint) {

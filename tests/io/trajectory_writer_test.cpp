@@ -2,6 +2,9 @@
 // resume truncation, and the packing read from a frame.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <optional>
+
 #include "io_fixtures.h"
 #include "shearcell/io/checkpoint_file.h"
 #include "shearcell/io/stored_frame.h"
@@ -355,6 +358,55 @@ TEST(TrajectoryWriter, LargeSceneTextIsStoredVerbatim) {
   H5free_memory(p);
   H5Tclose(t);
   H5Aclose(a);
+  H5Fclose(f);
+}
+
+/// The "unit" attribute of a dataset, or nullopt when it has none.
+std::optional<std::string> unit_of(hid_t f, const std::string& dataset) {
+  if (H5Aexists_by_name(f, dataset.c_str(), "unit", H5P_DEFAULT) <= 0) return std::nullopt;
+  const hid_t a = H5Aopen_by_name(f, dataset.c_str(), "unit", H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t t = H5Aget_type(a);
+  std::string text;
+  if (H5Tis_variable_str(t) > 0) {
+    char* p = nullptr;
+    if (H5Aread(a, t, &p) >= 0 && p) text = p;
+    H5free_memory(p);
+  } else {
+    text.resize(H5Tget_size(t));
+    H5Aread(a, t, text.data());
+    text.resize(std::strlen(text.c_str()));
+  }
+  H5Tclose(t);
+  H5Aclose(a);
+  return text;
+}
+
+// The observable table (observables.h) is the one list of units: every row names one
+// (a row added without it fails here), and the writer stores exactly that, no attribute
+// for dimensionless values (trajectory.md's layout).
+TEST(TrajectoryWriter, ObservableUnitsComeFromTheObservableTable) {
+  TempDir dir;
+  const std::string path = dir.file("units.h5");
+  write_run(path, 4, 1, 3);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  std::size_t with_unit = 0;
+  const auto check = [&](const char* name, const char* unit) {
+    ASSERT_NE(unit, nullptr) << name << " has no unit in the observable table";
+    const auto stored = unit_of(f, std::string("/observables/") + name + "/value");
+    if (*unit == '\0') {
+      EXPECT_FALSE(stored) << name << " is dimensionless but stores unit " << stored.value_or("");
+    } else {
+      ++with_unit;
+      EXPECT_EQ(stored, std::optional<std::string>(unit)) << name;
+    }
+  };
+  for (const auto& o : kScalarObservables) check(o.name, o.unit);
+  for (const auto& o : kTensorObservables) check(o.name, o.unit);
+  EXPECT_EQ(with_unit, 9u) << "p, q, stress_antisymmetric, the two energies, mean_abs_omega, "
+                              "wall_gap, stress and stress_kinetic carry scene units";
+  EXPECT_FALSE(unit_of(f, "/observables/stage_index/value"));
+  EXPECT_EQ(unit_of(f, "/observables/p/time"), std::optional<std::string>("scene units"));
   H5Fclose(f);
 }
 

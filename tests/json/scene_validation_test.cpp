@@ -353,7 +353,7 @@ TEST(Contact, MuDynamicDefaultsToFourFifthsOfMuStatic) {
   doc["contact"]["tangential"].erase("damping");
   const Scene scene = scene_of(doc);
   ASSERT_TRUE(scene.contact.tangential.has_value());
-  EXPECT_DOUBLE_EQ(scene.contact.tangential->mu_dynamic, 0.32);
+  EXPECT_DOUBLE_EQ(scene.contact.tangential->mu_dynamic.value(), 0.32);
   EXPECT_EQ(scene.contact.tangential->damping, 0.0);
 }
 

@@ -39,25 +39,12 @@ static_assert(ContactForceState::kKinds == 3, "ForceSet holds three histograms")
 }  // namespace
 
 const std::vector<std::string>& averaged_observables() {
-  static const std::vector<std::string> names = {"mu_star",
-                                                 "mu_star_bulk",
-                                                 "q_over_p",
-                                                 "coordination",
-                                                 "coordination_no_rattlers",
-                                                 "coordination_free",
-                                                 "anisotropy",
-                                                 "void_ratio",
-                                                 "solid_fraction",
-                                                 "solid_fraction_bulk",
-                                                 "stress_antisymmetric",
-                                                 "mean_abs_omega",
-                                                 "p",
-                                                 "q",
-                                                 "inertial_number",
-                                                 "blocked_fraction",
-                                                 "sliding_fraction",
-                                                 "max_overlap",
-                                                 "mean_overlap"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& o : kScalarObservables)
+      if (o.averaged) out.emplace_back(o.name);
+    return out;
+  }();
   return names;
 }
 

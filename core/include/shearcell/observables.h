@@ -1,11 +1,11 @@
 // One observable record (physics.md "Observables"); names are those of trajectory.md and
-// of the service's JSON records. for_each_* is the single list of names every codec uses.
+// of the service's JSON records. kScalarObservables / kTensorObservables are the single
+// list of names, units and averaged flags that every codec and the analysis use.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <string>
-#include <utility>
 
 namespace shearcell {
 
@@ -42,51 +42,82 @@ struct ObservableRecord {
   double mean_overlap = 0;    ///< mean h / R_ij over the contacts
   double large_overlap_fraction = 0;  ///< share of contacts with h / R_ij > 0.1
 
+  /// Visits every scalar / tensor as (name, value), in the order of the tables below.
   template <class F>
-  void for_each_scalar(F&& f) const {
-    f("p", p);
-    f("q", q);
-    f("q_over_p", q_over_p);
-    f("mu_star", mu_star);
-    f("mu_star_bulk", mu_star_bulk);
-    f("stress_antisymmetric", stress_antisymmetric);
-    f("anisotropy", anisotropy);
-    f("anisotropy_angle", anisotropy_angle);
-    f("coordination", coordination);
-    f("coordination_no_rattlers", coordination_no_rattlers);
-    f("coordination_free", coordination_free);
-    f("solid_fraction", solid_fraction);
-    f("void_ratio", void_ratio);
-    f("solid_fraction_bulk", solid_fraction_bulk);
-    f("inertial_number", inertial_number);
-    f("strain", strain);
-    f("kinetic_energy", kinetic_energy);
-    f("rotational_energy", rotational_energy);
-    f("mean_abs_omega", mean_abs_omega);
-    f("blocked_fraction", blocked_fraction);
-    f("sliding_fraction", sliding_fraction);
-    f("wall_gap", wall_gap);
-    f("pressure_error", pressure_error);
-    f("max_overlap", max_overlap);
-    f("mean_overlap", mean_overlap);
-    f("large_overlap_fraction", large_overlap_fraction);
-  }
+  void for_each_scalar(F&& f) const;
   template <class F>
-  void for_each_scalar(F&& f) {
-    std::as_const(*this).for_each_scalar(
-        [&](const char* name, const double& v) { f(name, const_cast<double&>(v)); });
-  }
+  void for_each_scalar(F&& f);
   template <class F>
-  void for_each_tensor(F&& f) const {
-    f("stress", stress);
-    f("stress_kinetic", stress_kinetic);
-    f("fabric", fabric);
-  }
+  void for_each_tensor(F&& f) const;
   template <class F>
-  void for_each_tensor(F&& f) {
-    std::as_const(*this).for_each_tensor(
-        [&](const char* name, const Mat2& v) { f(name, const_cast<Mat2&>(v)); });
-  }
+  void for_each_tensor(F&& f);
 };
+
+/// What one observable is, beside its value: its name (trajectory.md, the service's JSON
+/// records), the unit attribute of its trajectory dataset (kDimensionless: none is
+/// written), and whether the run analysis reports its critical-state average. These tables
+/// are the one list the trajectory writer and reader, the analysis and the JSON codec read.
+template <class T>
+struct ObservableField {
+  const char* name;
+  T ObservableRecord::*member;
+  const char* unit;
+  bool averaged;
+};
+
+inline constexpr const char* kSceneUnits = "scene units";
+inline constexpr const char* kDimensionless = "";
+
+inline constexpr std::array<ObservableField<double>, 26> kScalarObservables{{
+    {"p", &ObservableRecord::p, kSceneUnits, true},
+    {"q", &ObservableRecord::q, kSceneUnits, true},
+    {"q_over_p", &ObservableRecord::q_over_p, kDimensionless, true},
+    {"mu_star", &ObservableRecord::mu_star, kDimensionless, true},
+    {"mu_star_bulk", &ObservableRecord::mu_star_bulk, kDimensionless, true},
+    {"stress_antisymmetric", &ObservableRecord::stress_antisymmetric, kSceneUnits, true},
+    {"anisotropy", &ObservableRecord::anisotropy, kDimensionless, true},
+    {"anisotropy_angle", &ObservableRecord::anisotropy_angle, kDimensionless, false},
+    {"coordination", &ObservableRecord::coordination, kDimensionless, true},
+    {"coordination_no_rattlers", &ObservableRecord::coordination_no_rattlers, kDimensionless, true},
+    {"coordination_free", &ObservableRecord::coordination_free, kDimensionless, true},
+    {"solid_fraction", &ObservableRecord::solid_fraction, kDimensionless, true},
+    {"void_ratio", &ObservableRecord::void_ratio, kDimensionless, true},
+    {"solid_fraction_bulk", &ObservableRecord::solid_fraction_bulk, kDimensionless, true},
+    {"inertial_number", &ObservableRecord::inertial_number, kDimensionless, true},
+    {"strain", &ObservableRecord::strain, kDimensionless, false},
+    {"kinetic_energy", &ObservableRecord::kinetic_energy, kSceneUnits, false},
+    {"rotational_energy", &ObservableRecord::rotational_energy, kSceneUnits, false},
+    {"mean_abs_omega", &ObservableRecord::mean_abs_omega, kSceneUnits, true},
+    {"blocked_fraction", &ObservableRecord::blocked_fraction, kDimensionless, true},
+    {"sliding_fraction", &ObservableRecord::sliding_fraction, kDimensionless, true},
+    {"wall_gap", &ObservableRecord::wall_gap, kSceneUnits, false},
+    {"pressure_error", &ObservableRecord::pressure_error, kDimensionless, false},
+    {"max_overlap", &ObservableRecord::max_overlap, kDimensionless, true},
+    {"mean_overlap", &ObservableRecord::mean_overlap, kDimensionless, true},
+    {"large_overlap_fraction", &ObservableRecord::large_overlap_fraction, kDimensionless, false},
+}};
+
+inline constexpr std::array<ObservableField<Mat2>, 3> kTensorObservables{{
+    {"stress", &ObservableRecord::stress, kSceneUnits, false},
+    {"stress_kinetic", &ObservableRecord::stress_kinetic, kSceneUnits, false},
+    {"fabric", &ObservableRecord::fabric, kDimensionless, false},
+}};
+
+template <class F>
+void ObservableRecord::for_each_scalar(F&& f) const {
+  for (const auto& o : kScalarObservables) f(o.name, this->*o.member);
+}
+template <class F>
+void ObservableRecord::for_each_scalar(F&& f) {
+  for (const auto& o : kScalarObservables) f(o.name, this->*o.member);
+}
+template <class F>
+void ObservableRecord::for_each_tensor(F&& f) const {
+  for (const auto& o : kTensorObservables) f(o.name, this->*o.member);
+}
+template <class F>
+void ObservableRecord::for_each_tensor(F&& f) {
+  for (const auto& o : kTensorObservables) f(o.name, this->*o.member);
+}
 
 }  // namespace shearcell

@@ -26,10 +26,14 @@ struct NormalLaw {
 /// A Luding spring (tangential or rolling), physics.md: trial force -k R_ij xi - gamma m_ij v,
 /// static while |f| <= mu_static |f_n|, else kinetic at mu_dynamic |f_n| with the spring reset.
 struct SpringLaw {
-  double stiffness = 0;   ///< k_t or k_r (multiplied by R_ij)
-  double damping = 0;     ///< gamma_t or gamma_r (mass-scaled)
-  double mu_static = 0;   ///< mu_s or mu_r,s
-  double mu_dynamic = 0;  ///< mu_d or mu_r,d (<= mu_static; defaults to 0.8 mu_static)
+  double stiffness = 0;  ///< k_t or k_r (multiplied by R_ij)
+  double damping = 0;    ///< gamma_t or gamma_r (mass-scaled)
+  double mu_static = 0;  ///< mu_s or mu_r,s
+  /// mu_d or mu_r,d (<= mu_static); unset: dynamic_friction() (scene_rules.h) gives the
+  /// default and resolve_defaults() writes it in.
+  std::optional<double> mu_dynamic;
+
+  bool operator==(const SpringLaw&) const = default;
 };
 
 /// The readings of the rotation threshold the paper's words admit (physics.md "Readings");

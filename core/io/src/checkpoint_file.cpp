@@ -83,16 +83,15 @@ static_assert(sizeof(CellState) == std::size(kCellFields) * sizeof(double),
 static_assert(sizeof(RunCursor) == (std::size(kCursorInts) + std::size(kCursorDoubles) + 2) * 8,
               "RunCursor changed: update kCursorInts / kCursorDoubles (+2: the two int fields)");
 static_assert(sizeof(ContactSpring) == 32, "ContactSpring changed: update the springs group");
-static_assert(sizeof(analysis::ContactForceState) == 8 + 7 * sizeof(std::vector<double>),
+static_assert(sizeof(ContactForceState) == 8 + 7 * sizeof(std::vector<double>),
               "ContactForceState changed: update the analysis group (write/read_contact_forces)");
 
 // The optional /analysis/contact_forces group: the run analysis's force accumulator.
 constexpr const char* kAnalysisGroup = "analysis";
 constexpr const char* kForcesGroup = "contact_forces";
 
-void write_contact_forces(const H5Location& root, const analysis::ContactForceState& st,
+void write_contact_forces(const H5Location& root, const ContactForceState& st,
                           const H5ErrorContext& ctx) {
-  using analysis::ContactForceState;
   H5Handle a = root.create_group(kAnalysisGroup);
   H5Handle g = H5Location(a.get(), ctx).create_group(kForcesGroup);
   H5Location f(g.get(), ctx);
@@ -115,7 +114,7 @@ std::vector<std::uint8_t> bytes_of(const std::string& s) {
 }
 
 void write_contents(H5File& file, const Snapshot& s, const std::string& scene_json,
-                    const analysis::ContactForceState* forces, const H5ErrorContext& ctx) {
+                    const ContactForceState* forces, const H5ErrorContext& ctx) {
   H5Location root(file.id(), ctx);
   root.set("shearcell_file", kMarker);
   root.set("format_version", kFormatVersion);
@@ -184,8 +183,7 @@ std::string checkpoint_temp_path(const std::string& path) {
 }
 
 void write_checkpoint(const std::string& path, const Snapshot& snapshot,
-                      const std::string& scene_json,
-                      const analysis::ContactForceState* contact_forces) {
+                      const std::string& scene_json, const ContactForceState* contact_forces) {
   H5ErrorContext ctx(path, "checkpoint");
   H5ErrorContext temp_ctx(checkpoint_temp_path(path), "checkpoint");
   H5File::check_creatable(ctx);  // name the checkpoint, not its temporary, in errors
@@ -205,12 +203,13 @@ H5File open_checkpoint(const H5ErrorContext& ctx) {
   H5File file = H5File::open(ctx, H5File::Access::read);
   H5Location root(file.id(), ctx);
   if (!root.has_attribute("shearcell_file") || root.get_string("shearcell_file") != kMarker) {
-    const bool trajectory = root.has("h5md");
-    ctx.fail_with("read it",
-                  trajectory ? "it is a trajectory, not a checkpoint"
-                             : "it is an HDF5 file but not a shearcell checkpoint",
-                  trajectory ? "give the checkpoint (by default the trajectory's name + .ckpt)"
-                             : "give a checkpoint written by shearcell");
+    if (root.has("h5md")) {
+      throw TrajectoryNotCheckpoint(
+          ctx.message("read it", "it is a trajectory, not a checkpoint",
+                      "give the checkpoint (by default the trajectory's name + .ckpt)"));
+    }
+    ctx.fail_with("read it", "it is an HDF5 file but not a shearcell checkpoint",
+                  "give a checkpoint written by shearcell");
   }
   const std::int64_t format = root.get_int("format_version");
   if (format != kFormatVersion) {
@@ -279,8 +278,7 @@ Snapshot read_checkpoint(const std::string& path, std::string* scene_json) {
   return s;
 }
 
-std::optional<analysis::ContactForceState> read_checkpoint_contact_forces(const std::string& path) {
-  using analysis::ContactForceState;
+std::optional<ContactForceState> read_checkpoint_contact_forces(const std::string& path) {
   H5ErrorContext ctx(path, "checkpoint");
   H5File file = open_checkpoint(ctx);
   H5Location root(file.id(), ctx);

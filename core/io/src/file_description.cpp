@@ -1,4 +1,5 @@
 // describe_file: the text of `shearcell info`, for trajectories and checkpoints alike.
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -120,6 +121,24 @@ Snapshot read_trajectory_frame(const std::string& trajectory_path, std::int64_t 
 std::vector<ObservableRecord> read_trajectory_observables(const std::string& trajectory_path,
                                                           std::int64_t limit) {
   return TrajectoryReader(trajectory_path).observables(limit);
+}
+
+std::vector<std::string> read_trajectory_frame_fields(const std::string& trajectory_path) {
+  return TrajectoryReader(trajectory_path).frame_fields();
+}
+
+void read_trajectory_frames(const std::string& trajectory_path, std::int64_t limit,
+                            const std::function<void(const Frame&)>& visit) {
+  const TrajectoryReader reader(trajectory_path);
+  const std::int64_t frames = std::min(limit, reader.frame_count());
+  if (frames <= 0) return;
+  const std::vector<std::int64_t> steps = reader.frame_steps();
+  const std::vector<double> times = reader.frame_times();
+  for (std::int64_t f = 0; f < frames; ++f) {
+    const Snapshot s = reader.frame(f);
+    const auto k = static_cast<std::size_t>(f);
+    visit(Frame{f, steps[k], times[k], s.discs, s.cell, nullptr});
+  }
 }
 
 }  // namespace shearcell::io

@@ -94,6 +94,11 @@ void H5ErrorContext::fail(std::string_view what) const {
 
 void H5ErrorContext::fail_with(std::string_view what, std::string_view reason,
                                std::string_view hint) const {
+  throw IoError(message(what, reason, hint));
+}
+
+std::string H5ErrorContext::message(std::string_view what, std::string_view reason,
+                                    std::string_view hint) const {
   std::string msg = role_ + " '" + path_ + "': cannot ";
   msg += what;
   msg += ": ";
@@ -102,7 +107,7 @@ void H5ErrorContext::fail_with(std::string_view what, std::string_view reason,
     msg += "; ";
     msg += hint;
   }
-  throw IoError(msg);
+  return msg;
 }
 
 }  // namespace shearcell::io

@@ -28,6 +28,8 @@ class H5ErrorContext {
   /// Throws IoError with our own reason and hint (no HDF5 stack involved).
   [[noreturn]] void fail_with(std::string_view what, std::string_view reason,
                               std::string_view hint) const;
+  /// fail_with's message: "<role> '<path>': cannot <what>: <reason>; <hint>".
+  std::string message(std::string_view what, std::string_view reason, std::string_view hint) const;
 
  private:
   std::string path_, role_;

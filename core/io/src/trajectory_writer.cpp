@@ -51,18 +51,6 @@ std::vector<std::string> tensor_names() {
   return names;
 }
 
-bool dimensionless(const std::string& name) {
-  static const char* const names[] = {
-      "q_over_p",          "mu_star",         "mu_star_bulk",
-      "anisotropy",        "coordination",    "coordination_no_rattlers",
-      "coordination_free", "solid_fraction",  "void_ratio",
-      "inertial_number",   "strain",          "blocked_fraction",
-      "sliding_fraction",  "pressure_error",  "fabric",
-      "stage_index",       "anisotropy_angle", "solid_fraction_bulk",
-      "max_overlap",       "mean_overlap",    "large_overlap_fraction"};
-  return std::find(std::begin(names), std::end(names), name) != std::end(names);
-}
-
 std::string default_author() {
   if (const char* u = std::getenv("USER"); u && *u) return u;
   return "unknown";
@@ -272,8 +260,9 @@ void TrajectoryWriter::Impl::create_layout(const TrajectoryHeader& h) {
   {  // observables: one clock, linked into every element
     H5Handle g = top.create_group("observables");
     H5Location og(g.get(), ctx);
-    auto element = [&](const std::string& name, std::vector<hsize_t> row, hid_t type,
-                       hsize_t chunk) {
+    // unit: kDimensionless writes no unit attribute.
+    auto element = [&](const std::string& name, std::vector<hsize_t> row, hid_t type, hsize_t chunk,
+                       const char* unit) {
       H5Handle eg = og.create_group(name);
       H5Location el(eg.get(), ctx);
       if (!obs_step.valid()) {
@@ -286,16 +275,17 @@ void TrajectoryWriter::Impl::create_layout(const TrajectoryHeader& h) {
       }
       auto ds =
           ExtendableDataset::create(eg.get(), "value", type, row, ChunkPolicy{chunk, 0, 0}, ctx);
-      if (!dimensionless(name)) H5Location(ds.id(), ctx).set("unit", "scene units");
+      if (*unit != '\0') H5Location(ds.id(), ctx).set("unit", unit);
       return ds;
     };
-    for (const auto& name : scalar_names()) {
-      obs_scalars.emplace_back(name, element(name, {}, H5T_NATIVE_DOUBLE, kSeriesChunk));
+    for (const auto& o : kScalarObservables) {
+      obs_scalars.emplace_back(o.name,
+                               element(o.name, {}, H5T_NATIVE_DOUBLE, kSeriesChunk, o.unit));
     }
-    for (const auto& name : tensor_names()) {
-      obs_tensors.emplace_back(name, element(name, {2, 2}, H5T_NATIVE_DOUBLE, 128));
+    for (const auto& o : kTensorObservables) {
+      obs_tensors.emplace_back(o.name, element(o.name, {2, 2}, H5T_NATIVE_DOUBLE, 128, o.unit));
     }
-    obs_stage = element("stage_index", {}, H5T_NATIVE_INT32, kSeriesChunk);
+    obs_stage = element("stage_index", {}, H5T_NATIVE_INT32, kSeriesChunk, kDimensionless);
   }
 }
 

@@ -17,10 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr double kMuDynamicOverStatic = 0.8;  // physics.md, tangential step 5
-constexpr std::int64_t kDefaultMaxSteps = 2'000'000;
-constexpr double kDefaultDtFraction = 0.02;
-
 /// What the trajectory may store, by its JSON name; one row per OutputFields flag.
 constexpr std::array<std::pair<std::string_view, bool OutputFields::*>, 7> kOutputFieldFlags{{
     {"position", &OutputFields::position},
@@ -33,20 +29,6 @@ constexpr std::array<std::pair<std::string_view, bool OutputFields::*>, 7> kOutp
 }};
 /// Always stored (trajectory.md), so accepted in "fields" and otherwise ignored.
 constexpr std::array<std::string_view, 4> kAlwaysStoredFields{"radius", "mass", "id", "kind"};
-
-std::optional<double> preset_dt_fraction(Preset preset) {
-  switch (preset) {
-    case Preset::fast:
-      return 0.05;
-    case Preset::balanced:
-      return 0.02;
-    case Preset::accurate:
-      return 0.005;
-    case Preset::none:
-      return std::nullopt;
-  }
-  return std::nullopt;
-}
 
 enum class ParticleForm { invalid, generated, listed, packing };
 
@@ -65,8 +47,15 @@ class SceneReader {
     Scene scene;
     {
       ObjectReader root(doc, "", errors_);
-      if (root.is_object()) read_root(root, scene);
+      if (root.is_object()) {
+        read_root(root, scene);
+      } else {
+        unread_.push_back("");  // nothing was read: no rule applies
+      }
     }
+    // The core's rules, on what could be read; then the defaults the run uses.
+    for (SceneError& e : validate(scene, limits_, unread_)) errors_.push_back(std::move(e));
+    resolve_defaults(scene, limits_);
     return finish(std::move(scene));
   }
 
@@ -114,13 +103,6 @@ class SceneReader {
     errors_.push_back({std::move(pointer), std::move(detail)});
   }
 
-  void check_step_limit(ObjectReader& r, std::string_view name,
-                        const std::optional<std::int64_t>& steps) {
-    if (steps && *steps > limits_.max_steps) {
-      r.error(name, "exceeds the limit max_steps = " + std::to_string(limits_.max_steps));
-    }
-  }
-
   void read_root(ObjectReader& root, Scene& scene) {
     scene.name = root.string("name", true).value_or("");
     scene.seed = root.unsigned_integer("seed").value_or(1);
@@ -128,7 +110,9 @@ class SceneReader {
     ParticleForm form = ParticleForm::invalid;
     if (const auto* particles = root.field("particles")) {
       form = read_particles(*particles, root.pointer("particles"), scene.particles);
+      if (form == ParticleForm::invalid) unread_.push_back(root.pointer("particles"));
     } else {
+      unread_.push_back(root.pointer("particles"));
       root.require("particles",
                    "an object: generated (count, radius), listed (discs) or a "
                    "packing (from_file / from_job)");
@@ -143,6 +127,7 @@ class SceneReader {
       scene.boundary = read_boundary(*boundary, root.pointer("boundary"), form, scene.particles);
     } else {
       root.require("boundary", "an object with a type");
+      unread_.push_back(root.pointer("boundary"));
     }
     // Stage rules depend on the boundary; without one they would only repeat its absence.
     const bool boundary_given = root.has("boundary");
@@ -155,8 +140,8 @@ class SceneReader {
     }
     const json empty_object = json::object();
     const auto* integration = root.field("integration");
-    scene.integration = read_integration(integration ? *integration : empty_object,
-                                         root.pointer("integration"), scene, form);
+    scene.integration =
+        read_integration(integration ? *integration : empty_object, root.pointer("integration"));
     if (const auto* output = root.field("output")) {
       const bool has_shear =
           !boundary_given || std::any_of(scene.protocol.begin(), scene.protocol.end(),
@@ -209,10 +194,6 @@ class SceneReader {
     }
 
     const auto count = r.integer("count", IntegerRange::at_least(1), Presence::required);
-    if (count && *count > limits_.max_particles) {
-      r.error("count",
-              "exceeds the limit max_particles = " + std::to_string(limits_.max_particles));
-    }
     out.count = count.value_or(0);
     if (const auto* radius = r.field("radius")) {
       out.radius = read_radius(*radius, r.pointer("radius"));
@@ -263,7 +244,10 @@ class SceneReader {
       return;
     }
     if (static_cast<std::int64_t>(value.size()) > limits_.max_particles) {
-      error(pointer, "exceeds the limit max_particles = " + std::to_string(limits_.max_particles));
+      // Not read at all: a huge array would cost its full size before the rules reject it.
+      errors_.push_back(
+          {pointer, "exceeds the limit max_particles = " + std::to_string(limits_.max_particles),
+           SceneErrorKind::particle_limit});
       return;
     }
     out.reserve(value.size());
@@ -332,12 +316,8 @@ class SceneReader {
     const auto mu_static = r.number("mu_static", NumberRange::non_negative(), Presence::required);
     const auto mu_dynamic = r.number("mu_dynamic", NumberRange::non_negative());
     law.mu_static = mu_static.value_or(0);
-    law.mu_dynamic = mu_dynamic.value_or(kMuDynamicOverStatic * law.mu_static);
-    if (mu_static && mu_dynamic && *mu_dynamic > *mu_static) {
-      // physics.md: mu_d > mu_s would break the saturation bound of the rotation threshold.
-      r.error("mu_dynamic", "must be <= mu_static (" + format_number(*mu_static) + "), got " +
-                                format_number(*mu_dynamic));
-    }
+    law.mu_dynamic = mu_dynamic;  // its default and its bound are the core's rules
+    if (!mu_static) unread_.push_back(r.pointer("mu_static"));
     return law;
   }
 
@@ -381,7 +361,13 @@ class SceneReader {
       boundary.barostat.damping = b.number("damping", NumberRange::non_negative());
     }
     boundary_names_ = {type, r.has("confining_pressure"), r.has("solid_fraction")};
-    if (!type) return boundary;
+    if (r.has("confining_pressure") && !boundary.confining_pressure) {
+      unread_.push_back(r.pointer("confining_pressure"));
+    }
+    if (!type) {
+      unread_.push_back(r.pointer("type"));
+      return boundary;
+    }
 
     if (*type == BoundaryType::walls) {
       r.forbid("solid_fraction", "with walls: the top wall is pressure controlled");
@@ -497,7 +483,6 @@ class SceneReader {
     }
     if (used_by("max_steps", {compress, relax})) {
       stage.max_steps = r.integer("max_steps", IntegerRange::at_least(1));
-      check_step_limit(r, "max_steps", stage.max_steps);
     }
     if (used_by("inertial_number", {shear})) {
       stage.inertial_number = r.number("inertial_number", NumberRange::positive());
@@ -508,7 +493,6 @@ class SceneReader {
     if (used_by("strain", {shear})) stage.strain = r.number("strain", NumberRange::positive());
     if (used_by("steps", {shear, relax, run})) {
       stage.steps = r.integer("steps", IntegerRange::at_least(1));
-      check_step_limit(r, "steps", stage.steps);
     }
     if (used_by("time", {run})) stage.time = r.number("time", NumberRange::positive());
     if (const auto* contact = r.field("contact")) {
@@ -528,7 +512,6 @@ class SceneReader {
         r.error_here(std::string("a '") + to_string(*kind) + "' stage needs " + a + " or " + b);
       }
     };
-    const std::int64_t default_max_steps = std::min(kDefaultMaxSteps, limits_.max_steps);
     switch (*kind) {
       case compress: {
         const bool target_fraction = r.has("solid_fraction") || boundary.solid_fraction;
@@ -539,7 +522,6 @@ class SceneReader {
         } else if (!target_fraction && !r.has("until")) {
           r.error_here("a compress stage to a pressure needs an end: until");
         }
-        if (!stage.max_steps) stage.max_steps = default_max_steps;
         break;
       }
       case shear:
@@ -561,11 +543,7 @@ class SceneReader {
         if (!r.has("until") && !r.has("steps")) {
           r.error_here("a relax stage needs until, steps, or both");
         }
-        if (r.has("steps")) {
-          r.forbid("max_steps", "with steps: the stage ends after them");
-        } else if (!stage.max_steps) {
-          stage.max_steps = default_max_steps;
-        }
+        if (r.has("steps")) r.forbid("max_steps", "with steps: the stage ends after them");
         break;
       case run:
         exactly_one("steps", "time");
@@ -612,8 +590,7 @@ class SceneReader {
 
   // --- integration ---------------------------------------------------------------------
 
-  Integration read_integration(const json& value, const std::string& pointer, const Scene& scene,
-                               ParticleForm form) {
+  Integration read_integration(const json& value, const std::string& pointer) {
     ObjectReader r(value, pointer, errors_);
     Integration integration;
     integration.dt = r.number("dt", NumberRange::positive());
@@ -627,37 +604,11 @@ class SceneReader {
     if (r.has("dt") && r.has("dt_fraction")) {
       r.error("dt_fraction", "give dt or dt_fraction, not both");
     }
-    // An explicit dt or dt_fraction wins over the preset's dt_fraction.
-    if (!r.has("dt") && !r.has("dt_fraction")) {
-      integration.dt_fraction = preset_dt_fraction(integration.preset).value_or(kDefaultDtFraction);
-    }
-    if (!r.has("dt") && needs_hertz_time_scale(scene, form, integration)) {
-      const std::string where = r.has("dt_fraction") ? r.pointer("dt_fraction") : pointer;
-      error(where,
-            "dt_fraction of a hertz contact time needs a force scale: give "
-            "boundary.confining_pressure, integration.characteristic_overlap, moving "
-            "discs, or an absolute dt");
+    if (r.has("dt") && !integration.dt) unread_.push_back(r.pointer("dt"));
+    if (r.has("dt_fraction") && !integration.dt_fraction) {
+      unread_.push_back(r.pointer("dt_fraction"));
     }
     return integration;
-  }
-
-  /// physics.md "Time step": the Hertz contact time needs h*, from a pressure, a given
-  /// overlap or the largest initial speed; a packing's velocities are unknown here.
-  bool needs_hertz_time_scale(const Scene& scene, ParticleForm form,
-                              const Integration& integration) const {
-    bool any_hertz = scene.contact.normal.model == NormalModel::hertz;
-    for (const Stage& stage : scene.protocol) {
-      if (stage.contact && stage.contact->normal.model == NormalModel::hertz) any_hertz = true;
-    }
-    // Without a valid boundary type, the missing scale would only echo that error.
-    if (!any_hertz || !boundary_names_.type || integration.characteristic_overlap ||
-        boundary_names_.confining_pressure || form == ParticleForm::packing ||
-        form == ParticleForm::invalid) {
-      return false;
-    }
-    return std::none_of(
-        scene.particles.discs.begin(), scene.particles.discs.end(),
-        [](const ListedDisc& d) { return d.velocity[0] != 0 || d.velocity[1] != 0; });
   }
 
   // --- output --------------------------------------------------------------------------
@@ -749,6 +700,8 @@ class SceneReader {
 
   const SceneLimits& limits_;
   std::vector<FieldError> errors_;
+  /// Fields present but unreadable: the core's rules that start from them are skipped.
+  std::vector<std::string> unread_;
   BoundaryNames boundary_names_;
 };
 
@@ -763,7 +716,7 @@ json write_spring(const SpringLaw& law) {
   return {{"stiffness", law.stiffness},
           {"damping", law.damping},
           {"mu_static", law.mu_static},
-          {"mu_dynamic", law.mu_dynamic}};
+          {"mu_dynamic", dynamic_friction(law)}};
 }
 
 json write_threshold(const RotationThreshold& threshold) {

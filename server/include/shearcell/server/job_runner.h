@@ -1,5 +1,5 @@
 // Runs one job on the calling (worker) thread: builds or resumes the Simulation, records
-// it through io::RunRecorder (trajectory, checkpoints, and the run's analysis, which the
+// it through run::RunRecorder (trajectory, checkpoints, and the run's analysis, which the
 // recorder rebuilds on a resume exactly as for the CLI) and forwards progress and
 // observables to the listener.
 #pragma once

@@ -23,12 +23,13 @@ struct JobSpec {
   Scene scene;               ///< validated
   std::string scene_json;    ///< the scene as submitted (stored in the trajectory)
   std::string job_dir;       ///< trajectory.h5, checkpoint.h5 live here
-  std::string packing_path;  ///< particles.from_job resolved to that job's final checkpoint
+  /// particles.from_job resolved to that job's final checkpoint (with a frame: its trajectory)
+  std::string packing_path;
   /// A restarted daemon continues the job from checkpoint.h5 (or from the start).
   bool resume = false;
   /// Observable records the job's event log already holds: after a resume the engine
   /// recomputes some of them, and those are not logged twice. (The analysis of a resumed
-  /// job is rebuilt from the trajectory and the checkpoint, as the CLI's: io::RunRecorder.)
+  /// job is rebuilt from the trajectory and the checkpoint, as the CLI's: run::RunRecorder.)
   std::int64_t logged_observables = 0;
   /// Limits enforced while the job runs (0 = none): its wall clock, and the job store's
   /// size (store_dir, --max-disk): crossing one fails this job with resource_limit.

@@ -32,6 +32,7 @@
 #include "shearcell/analysis/distribution_fit.h"
 #include "shearcell/analysis/force_histogram.h"
 #include "shearcell/analysis/saturating_fit.h"
+#include "shearcell/contact_force_state.h"
 #include "shearcell/observables.h"
 #include "shearcell/simulation.h"
 #include "shearcell/snapshot.h"
@@ -46,7 +47,7 @@ struct AnalysisOptions {
   /// residual (both in units of the imposed velocity difference) within these.
   double profile_slope_tolerance = 0.15;
   double profile_residual_tolerance = 0.05;
-  std::size_t max_chunks = 256;    ///< per-output-step accumulators kept (see above)
+  std::size_t max_chunks = 256;  ///< per-output-step accumulators kept (see above)
   /// transient hardness: q/p is fitted from the start of shear up to the first record
   /// reaching q0 + fraction (peak - q0); 1 = up to the peak (the paper's "before the peak").
   double hardness_rise_fraction = 1.0;
@@ -59,25 +60,14 @@ struct AnalysisOptions {
 /// a shear stage that ends on the critical state.
 AnalysisOptions analysis_options_for(const Scene& scene);
 
-/// Names of the critical-state averages, in the order they are reported.
+/// Names of the critical-state averages: the rows of kScalarObservables (observables.h)
+/// marked averaged, in table order.
 const std::vector<std::string>& averaged_observables();
 
-/// The contact-force accumulator of a RunAnalysis as plain arrays, exact (integers and
-/// the doubles as they were): one entry per strain chunk (strain_chunks.h), each holding
-/// the normal, tangential and rolling histograms (kinds 0, 1, 2) of its output steps.
-/// Chunk k, kind j: counts[(k * kKinds + j) * kBins + bin]; totals, records and
-/// zero_records[k * kKinds + j] (ForceHistogram's accessors).
-struct ContactForceState {
-  static constexpr std::size_t kKinds = 3;
-  static constexpr std::size_t kBins = ForceHistogram::kBins;
-  std::int64_t items_per_chunk = 1;
-  std::vector<double> strain_begin, strain_end;             ///< per chunk
-  std::vector<std::int64_t> items;                          ///< output steps per chunk
-  std::vector<std::int64_t> counts;                         ///< chunks x kKinds x kBins
-  std::vector<std::int64_t> totals, records, zero_records;  ///< chunks x kKinds
-  std::size_t chunk_count() const { return items.size(); }
-  bool operator==(const ContactForceState&) const = default;
-};
+/// The contact-force accumulator of a RunAnalysis (shearcell/contact_force_state.h).
+using ContactForceState = shearcell::ContactForceState;
+static_assert(ContactForceState::kBins == ForceHistogram::kBins,
+              "the checkpoint's histogram layout follows ForceHistogram's bins");
 
 class RunAnalysis {
  public:

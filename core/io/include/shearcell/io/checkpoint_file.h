@@ -6,11 +6,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "shearcell/analysis/run_analysis.h"
+#include "shearcell/contact_force_state.h"
+#include "shearcell/io/trajectory_writer.h"
 #include "shearcell/observables.h"
 #include "shearcell/snapshot.h"
 
@@ -21,15 +23,23 @@ namespace shearcell::io {
 /// is stored beside the snapshot (see read_checkpoint_contact_forces).
 void write_checkpoint(const std::string& path, const Snapshot& snapshot,
                       const std::string& scene_json,
-                      const analysis::ContactForceState* contact_forces = nullptr);
+                      const ContactForceState* contact_forces = nullptr);
 /// The temporary a checkpoint is written to before it replaces `path`.
 std::string checkpoint_temp_path(const std::string& path);
-/// Throws IoError (missing file, not a checkpoint, corrupt) with a message saying which.
+/// A trajectory was given where a checkpoint was asked for: callers may look for its
+/// checkpoint beside it (<trajectory>.ckpt) instead.
+class TrajectoryNotCheckpoint : public IoError {
+ public:
+  using IoError::IoError;
+};
+
+/// Throws IoError (missing file, not a checkpoint, corrupt) with a message saying which;
+/// TrajectoryNotCheckpoint when the file is a trajectory.
 Snapshot read_checkpoint(const std::string& path, std::string* scene_json = nullptr);
 /// The contact-force accumulator stored with a checkpoint; nullopt when it has none (written
 /// without an analysis, or by a version before it was stored). Throws IoError when the
 /// group is there but unreadable or laid out for other histograms.
-std::optional<analysis::ContactForceState> read_checkpoint_contact_forces(const std::string& path);
+std::optional<ContactForceState> read_checkpoint_contact_forces(const std::string& path);
 
 /// A trajectory frame as a packing (discs only; springs fresh). frame < 0: the last frame.
 Snapshot read_trajectory_frame(const std::string& trajectory_path, std::int64_t frame);
@@ -38,6 +48,14 @@ Snapshot read_trajectory_frame(const std::string& trajectory_path, std::int64_t 
 /// take them from the scene's protocol by stage_index). limit < 0: all of them.
 std::vector<ObservableRecord> read_trajectory_observables(const std::string& trajectory_path,
                                                           std::int64_t limit = -1);
+
+/// The per-frame elements a trajectory stores ("position", "velocity", ...).
+std::vector<std::string> read_trajectory_frame_fields(const std::string& trajectory_path);
+
+/// Visits the first `limit` frames of a trajectory in order (discs and cell; no contacts),
+/// reading one at a time: what a resumed run's analysis is fed again.
+void read_trajectory_frames(const std::string& trajectory_path, std::int64_t limit,
+                            const std::function<void(const Frame&)>& visit);
 
 /// What a trajectory or checkpoint file holds, as text for `shearcell info`.
 std::string describe_file(const std::string& path);

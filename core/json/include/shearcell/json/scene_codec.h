@@ -1,5 +1,6 @@
 // The JSON edge of the core: the one file that owns the scene's field names.
-// Parsing validates everything and reports every problem at once, each with the JSON
+// Parsing checks syntax and types, then applies the core's scene rules (scene_rules.h:
+// resolve_defaults, validate), and reports every problem at once, each with the JSON
 // Pointer of the offending field; nothing here throws on bad input.
 #pragma once
 
@@ -10,20 +11,16 @@
 
 #include "shearcell/observables.h"
 #include "shearcell/scene.h"
+#include "shearcell/scene_rules.h"
 #include "shearcell/simulation.h"
 
 namespace shearcell::json {
 
-/// One validation problem: where (RFC 6901 pointer into the submitted document) and what.
-struct FieldError {
-  std::string pointer;  ///< e.g. "/particles/discs/3/radius"; "" for the document itself
-  std::string detail;   ///< e.g. "must be > 0"; unknown fields: "unknown field; did you mean 'x'?"
-};
-
-struct SceneLimits {
-  std::int64_t max_particles = 1'000'000;
-  std::int64_t max_steps = 1'000'000'000;  ///< per stage, where the stage says steps
-};
+/// One validation problem: where (RFC 6901 pointer into the submitted document), what
+/// (e.g. "must be > 0"; unknown fields: "unknown field; did you mean 'x'?"), and its kind
+/// (a limit or not). The codec's own (syntax, types) and the core's rules share it.
+using FieldError = shearcell::SceneError;
+using SceneLimits = shearcell::SceneLimits;
 
 struct ParsedScene {
   std::optional<Scene> scene;      ///< set iff errors is empty

@@ -12,7 +12,7 @@
 #include "shearcell/simulation.h"
 #include "shearcell/snapshot.h"
 
-namespace shearcell::io {
+namespace shearcell::run {
 
 struct RecorderOptions {
   std::string trajectory_path;  ///< "" = no trajectory
@@ -42,7 +42,7 @@ class RunRecorder : public RunObserver {
                          const std::vector<ContactForce>& forces) override;
   /// The analysis's verdict: true once it declares the critical state (false without one).
   bool stage_may_end(const ObservableRecord& record) override;
-  /// Closes the trajectory (idempotent); throws IoError if the last flush failed.
+  /// Closes the trajectory (idempotent); throws io::IoError if the last flush failed.
   void finish();
 
  private:
@@ -50,4 +50,4 @@ class RunRecorder : public RunObserver {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace shearcell::io
+}  // namespace shearcell::run

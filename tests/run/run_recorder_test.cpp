@@ -3,12 +3,14 @@
 
 #include "io_fixtures.h"
 #include "shearcell/io/checkpoint_file.h"
-#include "shearcell/io/run_recorder.h"
+#include "shearcell/run/run_recorder.h"
 
 namespace shearcell::io {
 namespace {
 
 using namespace shearcell::io::testing;
+using run::RecorderOptions;
+using run::RunRecorder;
 
 struct Counting : RunObserver {
   void on_start(const RunInfo&) override { ++start; }

@@ -1,4 +1,4 @@
-#include "shearcell/io/run_recorder.h"
+#include "shearcell/run/run_recorder.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -6,13 +6,12 @@
 #include "shearcell/io/checkpoint_file.h"
 #include "shearcell/io/trajectory_writer.h"
 #include "shearcell/version.h"
-#include "trajectory_reader.h"
 
 #ifndef SHEARCELL_BUILD_FLAGS
 #define SHEARCELL_BUILD_FLAGS ""
 #endif
 
-namespace shearcell::io {
+namespace shearcell::run {
 namespace {
 
 // The cell keeps its size only when the scene gives the box and nothing drives it: no
@@ -33,7 +32,7 @@ struct RunRecorder::Impl {
   RecorderOptions options;
   RunObserver* downstream;
   analysis::RunAnalysis* analysis;
-  std::unique_ptr<TrajectoryWriter> writer;
+  std::unique_ptr<io::TrajectoryWriter> writer;
   std::optional<ObservableRecord> last_record;
 
   void refeed_analysis(const std::string& path, const RunCursor& c);
@@ -43,13 +42,14 @@ struct RunRecorder::Impl {
 void RunRecorder::Impl::restore_contact_forces() {
   const std::string& path = options.checkpoint_path;
   if (path.empty()) return;
-  const std::optional<analysis::ContactForceState> forces = read_checkpoint_contact_forces(path);
+  const std::optional<analysis::ContactForceState> forces =
+      io::read_checkpoint_contact_forces(path);
   if (!forces) return;  // an older checkpoint: the distributions restart (see below)
   try {
     analysis->restore_contact_force_state(*forces);
   } catch (const std::invalid_argument& e) {
-    throw IoError("cannot restore the contact-force histograms of checkpoint " + path + ": " +
-                  e.what() + "; the file is corrupt, use an earlier checkpoint");
+    throw io::IoError("cannot restore the contact-force histograms of checkpoint " + path + ": " +
+                      e.what() + "; the file is corrupt, use an earlier checkpoint");
   }
 }
 
@@ -62,28 +62,21 @@ void RunRecorder::Impl::restore_contact_forces() {
 void RunRecorder::Impl::refeed_analysis(const std::string& path, const RunCursor& c) {
   restore_contact_forces();
   if (c.observables_written <= 0) return;
-  const TrajectoryReader reader(path);
-  std::vector<ObservableRecord> records = reader.observables(c.observables_written);
+  std::vector<ObservableRecord> records =
+      io::read_trajectory_observables(path, c.observables_written);
   for (ObservableRecord& r : records) {
     const auto k = static_cast<std::size_t>(r.stage_index);
     if (k < scene.protocol.size()) r.stage = to_string(scene.protocol[k].kind);
   }
-  const auto fields = reader.frame_fields();
+  const auto fields = io::read_trajectory_frame_fields(path);
   const bool velocities = std::find(fields.begin(), fields.end(), "velocity") != fields.end();
-  const std::int64_t frames = velocities ? std::min(c.frames_written, reader.frame_count()) : 0;
-  const std::vector<std::int64_t> steps =
-      frames > 0 ? reader.frame_steps() : std::vector<std::int64_t>{};
-  const std::vector<double> times = frames > 0 ? reader.frame_times() : std::vector<double>{};
   std::size_t next = 0;
-  for (std::int64_t f = 0; f < frames; ++f) {
-    const std::int64_t step = steps[static_cast<std::size_t>(f)];
-    while (next < records.size() && records[next].step <= step)
-      analysis->add_record(records[next++]);
-    if (next == 0) continue;
-    const Snapshot s = reader.frame(f);
-    analysis->add_frame(
-        Frame{f, step, times[static_cast<std::size_t>(f)], s.discs, s.cell, nullptr},
-        records[next - 1]);
+  if (velocities) {
+    io::read_trajectory_frames(path, c.frames_written, [&](const Frame& frame) {
+      while (next < records.size() && records[next].step <= frame.step)
+        analysis->add_record(records[next++]);
+      if (next > 0) analysis->add_frame(frame, records[next - 1]);
+    });
   }
   while (next < records.size()) analysis->add_record(records[next++]);
   last_record = records.back();
@@ -97,7 +90,7 @@ RunRecorder::RunRecorder(const Scene& scene, RecorderOptions options, RunObserve
 RunRecorder::~RunRecorder() {
   try {
     finish();
-  } catch (const IoError&) {
+  } catch (const io::IoError&) {
     // Reported by finish() to callers that call it; a destructor must not throw.
   }
 }
@@ -111,9 +104,10 @@ void RunRecorder::on_start(const RunInfo& info) {
       // The analysis starts empty in this process: give it what was logged before the
       // checkpoint, read back before the writer reopens the file.
       if (m.analysis) m.refeed_analysis(path, c);
-      m.writer = TrajectoryWriter::reopen_for_resume(path, c.frames_written, c.observables_written);
+      m.writer =
+          io::TrajectoryWriter::reopen_for_resume(path, c.frames_written, c.observables_written);
     } else {
-      TrajectoryHeader h;
+      io::TrajectoryHeader h;
       h.scene_json = m.options.scene_json;
       h.seed = m.scene.seed;
       h.info = info;
@@ -122,7 +116,7 @@ void RunRecorder::on_start(const RunInfo& info) {
       h.code_version = shearcell::version_string();
       h.build_flags = SHEARCELL_BUILD_FLAGS;
       h.box_fixed = box_is_fixed(m.scene);
-      m.writer = std::make_unique<TrajectoryWriter>(path, h);
+      m.writer = std::make_unique<io::TrajectoryWriter>(path, h);
     }
   }
   if (m.downstream) m.downstream->on_start(info);
@@ -160,8 +154,8 @@ void RunRecorder::on_checkpoint(const Snapshot& snapshot) {
     // With the analysis's force histograms, which no trajectory holds, for a resume.
     const std::optional<analysis::ContactForceState> forces =
         m.analysis ? std::optional(m.analysis->contact_force_state()) : std::nullopt;
-    write_checkpoint(m.options.checkpoint_path, snapshot, m.options.scene_json,
-                     forces ? &*forces : nullptr);
+    io::write_checkpoint(m.options.checkpoint_path, snapshot, m.options.scene_json,
+                         forces ? &*forces : nullptr);
   }
   if (m.downstream) m.downstream->on_checkpoint(snapshot);
 }
@@ -184,4 +178,4 @@ void RunRecorder::finish() {
   writer->close();
 }
 
-}  // namespace shearcell::io
+}  // namespace shearcell::run
