@@ -47,8 +47,8 @@ nlohmann::json same_in_json() {
   doc["contact"]["tangential"].erase("mu_dynamic");
   doc["contact"]["rolling"].erase("mu_dynamic");
   doc["contact"].erase("rotation_threshold");
-  doc["protocol"].insert(doc["protocol"].begin() + 1,
-                         {{"stage", "relax"}, {"until", {{"kinetic_energy_per_disc", 1e-9}}}});
+  const nlohmann::json relax = {{"stage", "relax"}, {"until", {{"kinetic_energy_per_disc", 1e-9}}}};
+  doc["protocol"].insert(doc["protocol"].begin() + 1, relax);
   doc["protocol"][2]["contact"] = {{"tangential", {{"stiffness", 1e4}, {"mu_static", 0.5}}}};
   doc["integration"] = {{"preset", "accurate"}};
   return doc;

@@ -3,6 +3,7 @@
 // (springs kept; a trajectory's checkpoint beside it), and a resume.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "io_fixtures.h"
@@ -94,7 +95,9 @@ TEST(MakeSimulation, FromATrajectoryFrameTakesItsDiscsWithFreshSprings) {
   EXPECT_EQ(s.discs.x, frame.discs.x);
   EXPECT_EQ(s.discs.vy, frame.discs.vy);
   EXPECT_NE(s.discs.x, final_state.discs.x) << "frame 2 is step 20, not the end";
-  for (const ContactSpring& c : s.springs) EXPECT_EQ(c.xi_t, 0.0) << "springs start fresh";
+  // Fresh springs: the setup's force pass has stretched them by one step only.
+  ASSERT_FALSE(s.springs.empty());
+  EXPECT_LT(std::abs(s.springs[0].xi_t), 0.1 * std::abs(final_state.springs[0].xi_t));
 }
 
 TEST(MakeSimulation, FromATrajectoryWithoutFrameTakesTheCheckpointBesideIt) {
@@ -111,8 +114,9 @@ TEST(MakeSimulation, FromATrajectoryWithoutFrameTakesTheCheckpointBesideIt) {
   const Snapshot s = sim->snapshot();
   EXPECT_EQ(s.discs.x, final_state.discs.x);
   ASSERT_EQ(s.springs.size(), final_state.springs.size());
-  EXPECT_EQ(s.springs[0].xi_t, final_state.springs[0].xi_t) << "a checkpoint keeps its springs";
-  EXPECT_NE(s.springs[0].xi_t, 0.0);
+  // Kept (the setup's force pass adds one step's stretch), not started afresh.
+  EXPECT_NEAR(s.springs[0].xi_t, final_state.springs[0].xi_t,
+              0.1 * std::abs(final_state.springs[0].xi_t));
 }
 
 TEST(MakeSimulation, AMissingPackingIsAnIoErrorNotTheTrajectoryCase) {

@@ -319,7 +319,7 @@ TEST_F(JobsApi, AnalysisIsConflictBeforeShear) {
   wait_for(blocker, {"cancelled"});
 }
 
-TEST_F(JobsApi, FromJobStartsFromTheFinalCheckpoint) {
+TEST_F(JobsApi, FromJobStartsFromTheFinalCheckpointOrAFrame) {
   start();
   const std::string blocker = submit(long_scene());  // keeps prep queued (one worker)
   const std::string prep = submit(load_scene());
@@ -335,6 +335,17 @@ TEST_F(JobsApi, FromJobStartsFromTheFinalCheckpoint) {
   const std::string id = submit(next);
   const json job = wait_for(id, {"succeeded", "failed"});
   EXPECT_EQ(job["state"], "succeeded") << job["error"].dump();
+  // With a frame, that frame of the job's trajectory (the CLI's from_file + frame): the
+  // new run's first frame holds its discs, not the final state's.
+  json framed = next;
+  framed["particles"]["frame"] = 1;
+  const std::string from_frame = submit(framed);
+  const json framed_job = wait_for(from_frame, {"succeeded", "failed"});
+  EXPECT_EQ(framed_job["state"], "succeeded") << framed_job["error"].dump();
+  const json source_frame = get_json("/v1/jobs/" + prep + "/frames/1");
+  EXPECT_EQ(get_json("/v1/jobs/" + from_frame + "/frames/0")["position"],
+            source_frame["position"]);
+  EXPECT_NE(get_json("/v1/jobs/" + id + "/frames/0")["position"], source_frame["position"]);
   json unknown = next;
   unknown["particles"]["from_job"] = "j00000000000000000000";
   const json p = expect_problem(post_json("/v1/jobs", unknown), 422, "invalid-scene");
