@@ -9,6 +9,7 @@
 #include "laws/normal_laws.h"
 #include "laws/rolling_spring.h"
 #include "laws/tangential_spring.h"
+#include "shearcell/scene_rules.h"
 
 namespace shearcell {
 
@@ -85,12 +86,20 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
         const Law normal = Law::from(law);
         if constexpr (Law::stiffness_needs_overlap) {
           if (!overlap) {
-            // h* from f_elastic(h*) = F*, F* from the confining load or the fastest impact.
+            // h* from f_elastic(h*) = F*, F* from the confining load or the fastest impact
+            // (the scene rule that the codec's checks share).
             double force = 0;
-            if (scene.boundary.confining_pressure)
-              force = *scene.boundary.confining_pressure * 2 * r_max;
-            else if (speed_max > 0)
-              force = m_ij * (2 * speed_max) * (2 * speed_max) / r_min;
+            switch (hertz_overlap_source(scene, speed_max)) {
+              case HertzOverlapSource::confining_pressure:
+                force = *scene.boundary.confining_pressure * 2 * r_max;
+                break;
+              case HertzOverlapSource::impact_speed:
+                force = m_ij * (2 * speed_max) * (2 * speed_max) / r_min;
+                break;
+              case HertzOverlapSource::characteristic_overlap:
+              case HertzOverlapSource::none:
+                break;
+            }
             if (force > 0) overlap = normal.overlap_of_force(force, r_ij);
           }
           if (!overlap) return std::nullopt;
@@ -129,7 +138,7 @@ TimeStepChoice choose_time_step(const Scene& scene, const DiscState& discs) {
     choice.dt = *scene.integration.dt;
     return choice;
   }
-  const double fraction = scene.integration.dt_fraction.value_or(0.02);
+  const double fraction = scene.integration.dt_fraction.value_or(kDefaultDtFraction);
   if (!can_estimate) {
     choice.failure = Failure{
         "invalid_scene",

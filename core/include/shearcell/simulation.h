@@ -90,7 +90,7 @@ class RunObserver {
   /// Over the critical-state analysis: contact forces of output steps in shear stages.
   virtual void on_contact_forces(const ObservableRecord&, const std::vector<ContactForce>&) {}
   /// Asked after each record of a shear stage with until.critical_state: true ends the
-  /// stage at that record. The engine knows no analysis; io::RunRecorder answers from it.
+  /// stage at that record. The engine knows no analysis; run::RunRecorder answers from it.
   virtual bool stage_may_end(const ObservableRecord&) { return false; }
 };
 

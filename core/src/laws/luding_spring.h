@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "shearcell/scene.h"
+#include "shearcell/scene_rules.h"
 
 namespace shearcell::laws {
 
@@ -19,7 +20,7 @@ struct LudingSpring {
   double k = 0, gamma = 0, mu_s = 0, mu_d = 0;
 
   static LudingSpring from(const SpringLaw& block) {
-    return {block.stiffness, block.damping, block.mu_static, block.mu_dynamic};
+    return {block.stiffness, block.damping, block.mu_static, dynamic_friction(block)};
   }
 
   /// Returns the force along t and advances the spring; `sliding` is set on the kinetic
