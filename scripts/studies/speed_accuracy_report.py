@@ -11,8 +11,8 @@ better has run yet). For each run and each of mu*, z, a and the solid fraction t
 the relative difference from the reference and that difference in units of the combined
 error bar (the table's errors are 3 standard errors; a |z| below 1 is within the noise).
 The cost is the run's wall seconds and its particle-steps (steps x discs, what the figure
-uses: wall times on a shared machine are noisy). The figure draws the relative
-error of mu* against the cost, one panel per base, one line per knob.
+uses: wall times on a shared machine are noisy). The figure draws, against the
+cost, the largest of the four differences in error bars, one panel per base, one line per knob.
 """
 import argparse
 import csv
@@ -140,31 +140,30 @@ def plot(runs, out):
                 continue
             ref_value = best(v for v, _ in good)
             ref = next(r for v, r in good if v == ref_value)
-            pts = [(cost(r)[1], abs(compare(r, ref)["mu_star_bulk"][2]),
-                    abs(compare(r, ref)["mu_star_bulk"][3]), v)
-                   for v, r in good if r is not ref]
+            # The largest departure over mu*, z, a and the solid fraction, in error bars:
+            # mu* alone is too noisy to tell the knobs apart (all of its departures are
+            # inside its error bars), z and the solid fraction are not.
+            pts = sorted((cost(r)[1],
+                          max(abs(compare(r, ref)[key][3]) for key, _ in QUANTITIES), v)
+                         for v, r in good if r is not ref)
             if not pts:
                 continue
-            pts.sort()
             color = f"C{n}"
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], "-", color=color,
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color=color,
                     label=f"{KNOB_LABEL[knob]} (ref {ref_value:g})")
-            for work, rel, z, v in pts:
-                # Filled: beyond the noise (|z| > 1); open: within the error bars.
-                ax.plot(work, rel, "o", color=color, mfc=color if z > 1 else "white")
-                ax.annotate(f"{v:g}", (work, rel), textcoords="offset points", xytext=(3, 3),
+            for work, z, v in pts:
+                ax.annotate(f"{v:g}", (work, z), textcoords="offset points", xytext=(3, 3),
                             fontsize=7)
-            noise = number(ref, "mu_star_bulk_err") / abs(number(ref, "mu_star_bulk"))
-            ax.axhline(noise, color=color, ls=":", lw=0.8)
+        ax.axhline(1, color="grey", ls=":", lw=0.8)
+        ax.axhline(2, color="grey", ls="--", lw=0.8)
         ax.set_xscale("log")
-        ax.set_yscale("log")
         ax.set_title(base)
         ax.set_xlabel("particle-steps of the run (compression and shear)")
-        ax.set_ylabel("|mu* - mu*_ref| / mu*_ref")
+        ax.set_ylabel("largest |difference| / error bar\n(over mu*, z, a, solid fraction)")
         ax.legend(fontsize=7, loc="best")
-    fig.suptitle("Speed against accuracy on the paper's scene (1024 discs unless N varies).\n"
-                 "Open markers: within the error bars; dotted: the reference's own error bar",
-                 fontsize=10)
+    fig.suptitle("Speed against accuracy on the paper's scene (1024 discs unless N varies):\n"
+                 "each run against its knob's most accurate run; dotted 1, dashed 2 error bars "
+                 "(3 standard errors each)", fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
