@@ -81,8 +81,9 @@ void send_frame_problem(httplib::Response& res, int status, const std::string& s
 void install_frame_routes(httplib::Server& server, JobManager& jobs) {
   server.Get(R"(/v1/jobs/([^/]+)/frames/([^/]+))", [&jobs](const httplib::Request& req,
                                                            httplib::Response& res) {
-    auto job = jobs.find(req.matches[1]);
-    if (!job) return JobManager::not_found(req.matches[1]).send(res);
+    auto found = jobs.lookup(req.matches[1]);
+    if (!found.ok()) return to_problem(found.error()).send(res);
+    const std::shared_ptr<Job> job = found.value();
     const std::string text = req.matches[2];
     std::int64_t k = 0;
     auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), k);

@@ -5,10 +5,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <set>
 
 #include "shearcell/server/daemon_log.h"
+#include "shearcell/server/failure_kind.h"
 #include "shearcell/server/id_generator.h"
 #include "shearcell/server/job_runner.h"
 #include "shearcell/work_estimate.h"
@@ -20,51 +20,7 @@ double now_unix() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (char ch : text) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 1099511628211ULL;
-  }
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-Problem limit_problem(const std::string& name, nlohmann::json value, const std::string& pointer,
-                      const std::string& detail) {
-  Problem p = Problem::make(422, "limit-exceeded", detail);
-  p.limit = std::make_pair(name, std::move(value));
-  p.errors.push_back({pointer, detail});
-  return p;
-}
-
-bool valid_tag_key(const std::string& k) {
-  static const std::regex re("^[A-Za-z0-9_.-]{1,64}$");
-  return std::regex_match(k, re);
-}
-
 }  // namespace
-
-void JobManager::parse_tags(const nlohmann::json& tags, std::map<std::string, std::string>& out,
-                            std::vector<ProblemFieldError>& errors) {
-  if (!tags.is_object()) {
-    errors.push_back({"/tags", "must be an object of strings"});
-    return;
-  }
-  if (tags.size() > 32) errors.push_back({"/tags", "at most 32 tags"});
-  for (const auto& [k, v] : tags.items()) {
-    const std::string pointer = (nlohmann::json::json_pointer("/tags") / k).to_string();
-    if (!valid_tag_key(k))
-      errors.push_back({pointer, "tag names are 1-64 of A-Z a-z 0-9 _ . -"});
-    else if (!v.is_string())
-      errors.push_back({pointer, "must be a string"});
-    else if (v.get<std::string>().size() > 256)
-      errors.push_back({pointer, "at most 256 characters"});
-    else
-      out[k] = v.get<std::string>();
-  }
-}
 
 JobManager::JobManager(const ServerConfig& config, JobStore& store, Metrics& metrics)
     : config_(config), store_(store), metrics_(metrics) {}
@@ -79,27 +35,33 @@ bool JobManager::read_only() const {
   return !read_only_reason_.empty();
 }
 
-std::optional<Problem> JobManager::storage_problem_now() const {
-  if (read_only()) {
-    Problem p = Problem::make(503, "read-only",
+std::optional<ServiceError> JobManager::storage_error_now() const {
+  if (read_only())
+    return ServiceError::make(ErrorKind::read_only,
                               "the service started read-only because " + read_only_reason_ +
                                   "; jobs can be listed and downloaded. Free space or fix the "
                                   "data directory, then restart the daemon");
-    p.retry_after_s = 60;
-    return p;
-  }
   constexpr std::uint64_t kMinFreeBytes = 1u << 20;
   const std::uint64_t free = store_.free_bytes();
   if (free >= kMinFreeBytes) return std::nullopt;
-  return storage_problem(ENOSPC, "the data directory " + store_.data_dir() + " has " +
-                                     std::to_string(free) + " bytes free");
+  return store_error(ENOSPC, "the data directory " + store_.data_dir() + " has " +
+                                 std::to_string(free) + " bytes free");
 }
 
-Problem JobManager::not_found(const std::string& id) {
-  if (!IdGenerator::valid(id, 'j'))
-    return Problem::make(404, "job-not-found",
-                         "'" + id.substr(0, 64) + "' is not a job id (j + 20 hex digits)");
-  return Problem::make(404, "job-not-found", "no job " + id);
+std::optional<ServiceError> JobManager::intake_error_now() const {
+  if (draining())
+    return ServiceError::make(ErrorKind::shutting_down, "the service is shutting down");
+  return storage_error_now();
+}
+
+ServiceError JobManager::job_not_found(const std::string& id) {
+  if (!IdGenerator::valid(id, 'j')) {
+    // Through a local: GCC 12 sees a false -Wrestrict in "'" + id.substr(...) here.
+    const std::string shown = id.substr(0, 64);
+    return ServiceError::make(ErrorKind::job_not_found,
+                              "'" + shown + "' is not a job id (j + 20 hex digits)");
+  }
+  return ServiceError::make(ErrorKind::job_not_found, "no job " + id);
 }
 
 std::size_t JobManager::free_slots() const {
@@ -109,22 +71,22 @@ std::size_t JobManager::free_slots() const {
   return used >= cap ? 0 : cap - used;
 }
 
-Problem JobManager::queue_full_problem() const {
-  Problem p = Problem::make(
-      503, "queue-full",
+ServiceError JobManager::queue_full_error() const {
+  ServiceError e = ServiceError::make(
+      ErrorKind::queue_full,
       "the queue holds its limit of " + std::to_string(config_.max_queue) + " jobs; retry later");
-  p.limit = std::make_pair(std::string("max_queue"), nlohmann::json(config_.max_queue));
-  p.retry_after_s = 5;
-  return p;
+  e.limit = std::make_pair(std::string("max_queue"), nlohmann::json(config_.max_queue));
+  return e;
 }
 
-std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std::string& prefix,
-                                           PreparedScene& out) const {
-  auto invalid = [&](std::vector<ProblemFieldError> errors) {
-    Problem p = Problem::make(422, "invalid-scene",
-                              std::to_string(errors.size()) + " problem(s) in the scene");
-    p.errors = std::move(errors);
-    return p;
+std::optional<ServiceError> JobManager::prepare(const nlohmann::json& doc,
+                                                const std::string& prefix,
+                                                PreparedScene& out) const {
+  auto invalid = [&](std::vector<FieldError> errors) {
+    ServiceError e = ServiceError::make(ErrorKind::invalid_scene,
+                                        std::to_string(errors.size()) + " problem(s) in the scene");
+    e.errors = std::move(errors);
+    return e;
   };
   if (!doc.is_object()) return invalid({{prefix, "must be a JSON object (a scene)"}});
   // Limits first, with their names: they are configuration, not scene mistakes.
@@ -132,13 +94,13 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
     const auto& particles = doc["particles"];
     if (particles.contains("count") && particles["count"].is_number() &&
         particles["count"].get<double>() > static_cast<double>(config_.max_particles)) {
-      return limit_problem(
+      return ServiceError::limit_error(
           "max_particles", config_.max_particles, prefix + "/particles/count",
           "at most " + std::to_string(config_.max_particles) + " particles (--max-particles)");
     }
     if (particles.contains("discs") && particles["discs"].is_array() &&
         particles["discs"].size() > static_cast<std::size_t>(config_.max_particles)) {
-      return limit_problem(
+      return ServiceError::limit_error(
           "max_particles", config_.max_particles, prefix + "/particles/discs",
           "at most " + std::to_string(config_.max_particles) + " particles (--max-particles)");
     }
@@ -154,7 +116,7 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
       for (const char* key : {"steps", "max_steps"}) {
         if (st.contains(key) && st[key].is_number() &&
             st[key].get<double>() > static_cast<double>(config_.max_steps)) {
-          return limit_problem(
+          return ServiceError::limit_error(
               "max_steps", config_.max_steps, prefix + "/protocol/" + std::to_string(i) + "/" + key,
               "at most " + std::to_string(config_.max_steps) + " steps per stage (--max-steps)");
         }
@@ -166,12 +128,12 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
   limits.max_steps = config_.max_steps;
   json::ParsedScene parsed = json::parse_scene(doc, limits);
   if (!parsed.errors.empty() || !parsed.scene) {
-    std::vector<ProblemFieldError> errors;
+    std::vector<FieldError> errors;
     for (const auto& e : parsed.errors) errors.push_back({prefix + e.pointer, e.detail});
     if (errors.empty()) errors.push_back({prefix, "the scene could not be read"});
     return invalid(std::move(errors));
   }
-  if (auto problem = work_limit_problem(*parsed.scene, prefix)) return problem;
+  if (auto error = work_limit_error(*parsed.scene, prefix)) return error;
   out.doc = doc;
   out.scene = std::move(*parsed.scene);
   out.packing_path.clear();
@@ -193,8 +155,8 @@ std::optional<Problem> JobManager::prepare(const nlohmann::json& doc, const std:
   return std::nullopt;
 }
 
-std::optional<Problem> JobManager::work_limit_problem(const Scene& scene,
-                                                      const std::string& prefix) const {
+std::optional<ServiceError> JobManager::work_limit_error(const Scene& scene,
+                                                         const std::string& prefix) const {
   const WorkEstimate work = estimate_work(scene);
   auto sci = [](double x) {
     char buf[32];
@@ -202,7 +164,7 @@ std::optional<Problem> JobManager::work_limit_problem(const Scene& scene,
     return std::string(buf);
   };
   if (work.steps > config_.max_scene_steps) {
-    return limit_problem(
+    return ServiceError::limit_error(
         "max_scene_steps", config_.max_scene_steps,
         prefix + "/protocol/" + std::to_string(work.busiest_stage),
         "the scene needs an estimated " + sci(work.steps) + " steps (stage " +
@@ -211,7 +173,7 @@ std::optional<Problem> JobManager::work_limit_problem(const Scene& scene,
             " (--max-scene-steps); shorten the protocol or run it with the shearcell CLI");
   }
   if (work.output_bytes > config_.max_output_bytes) {
-    return limit_problem(
+    return ServiceError::limit_error(
         "max_output_bytes", config_.max_output_bytes, prefix + "/output",
         "the scene would write an estimated " + sci(work.output_bytes) + " bytes (" +
             sci(work.disc_count) + " discs; most in stage " +
@@ -222,34 +184,8 @@ std::optional<Problem> JobManager::work_limit_problem(const Scene& scene,
   return std::nullopt;
 }
 
-ApiResult JobManager::submit(const nlohmann::json& body, const std::string& key) {
-  nlohmann::json scene_doc = body;
-  std::map<std::string, std::string> tags;
-  std::string prefix;
-  if (body.is_object() && body.contains("scene")) {
-    prefix = "/scene";
-    scene_doc = body["scene"];
-    std::vector<ProblemFieldError> errors;
-    for (const auto& [k, v] : body.items()) {
-      if (k == "scene") continue;
-      if (k == "tags")
-        parse_tags(v, tags, errors);
-      else
-        errors.push_back({"/" + k, "unknown field; expected scene and tags"});
-    }
-    if (!errors.empty()) {
-      Problem p = Problem::make(422, "invalid-request", "the job request is invalid");
-      p.errors = std::move(errors);
-      return ApiResult::fail(p);
-    }
-  }
-  if (key.size() > 255 || std::any_of(key.begin(), key.end(), [](char c) {
-        return static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e;
-      })) {
-    return ApiResult::fail(Problem::make(400, "invalid-request",
-                                         "Idempotency-Key must be 1-255 printable characters"));
-  }
-  const std::string hash = fnv1a_hex(body.dump());
+Result<Submission> JobManager::submit(JobRequest request) {
+  const std::string& key = request.idempotency_key;
   std::lock_guard submit_lock(submit_mutex_);
   if (!key.empty()) {
     std::shared_ptr<Job> previous;
@@ -260,35 +196,24 @@ ApiResult JobManager::submit(const nlohmann::json& body, const std::string& key)
       }
     }
     if (previous) {
-      if (previous->body_hash == hash) {
-        ApiResult r = ApiResult::ok(200, previous->to_json(true));
-        r.headers["Location"] = "/v1/jobs/" + previous->id;
-        return r;
-      }
-      return ApiResult::fail(Problem::make(
-          422, "idempotency-key-reused",
-          "Idempotency-Key '" + key + "' was used for job " + previous->id + " with another body"));
+      if (previous->body_hash == request.body_hash) return Submission{previous, true};
+      return ServiceError::make(
+          ErrorKind::idempotency_key_reused,
+          "Idempotency-Key '" + key + "' was used for job " + previous->id + " with another body");
     }
   }
-  if (draining()) {
-    Problem p = Problem::make(503, "shutting-down", "the service is shutting down");
-    p.retry_after_s = 5;
-    return ApiResult::fail(p);
-  }
-  if (auto problem = storage_problem_now()) return ApiResult::fail(*problem);
+  if (auto error = intake_error_now()) return *error;
   PreparedScene prepared;
-  if (auto problem = prepare(scene_doc, prefix, prepared)) return ApiResult::fail(*problem);
-  if (free_slots() == 0) return ApiResult::fail(queue_full_problem());
+  if (auto error = prepare(request.scene, request.scene_pointer, prepared)) return *error;
+  if (free_slots() == 0) return queue_full_error();
   std::shared_ptr<Job> job;
   try {
-    job = create(std::move(prepared), tags, "", key, hash);
+    job = create(std::move(prepared), std::move(request.tags), "", key, request.body_hash);
   } catch (const StoreError& e) {
-    return ApiResult::fail(storage_problem(e.os_error(), e.what()));
+    return store_error(e.os_error(), e.what());
   }
-  if (!job) return ApiResult::fail(queue_full_problem());
-  ApiResult r = ApiResult::ok(201, job->to_json(true));
-  r.headers["Location"] = "/v1/jobs/" + job->id;
-  return r;
+  if (!job) return queue_full_error();
+  return Submission{job, false};
 }
 
 JobSpec JobManager::spec_for(const Job& job) const {
@@ -370,21 +295,19 @@ std::shared_ptr<Job> JobManager::find(const std::string& id) const {
   return it == jobs_.end() ? nullptr : it->second;
 }
 
-ApiResult JobManager::get(const std::string& id) const {
+Result<std::shared_ptr<Job>> JobManager::lookup(const std::string& id) const {
   auto job = find(id);
-  if (!job) return ApiResult::fail(not_found(id));
-  return ApiResult::ok(200, job->to_json(true));
+  if (!job) return job_not_found(id);
+  return job;
 }
 
-ApiResult JobManager::list(const JobListQuery& q) const {
+JobPage JobManager::list(const JobListQuery& q) const {
   std::vector<std::shared_ptr<Job>> all;
   {
     std::lock_guard lock(mutex_);
     for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) all.push_back(it->second);
   }
-  nlohmann::json items = nlohmann::json::array();
-  std::string last;
-  bool more = false;
+  JobPage page;
   for (const auto& job : all) {
     if (!q.page_token.empty() && job->id >= q.page_token) continue;
     if (q.state && job->current_state() != *q.state) continue;
@@ -394,15 +317,13 @@ ApiResult JobManager::list(const JobListQuery& q) const {
       if (it == job->tags.end() || it->second != v) match = false;
     }
     if (!match) continue;
-    if (items.size() >= q.limit) {
-      more = true;
+    if (page.jobs.size() >= q.limit) {
+      page.next_page_token = page.jobs.back()->id;
       break;
     }
-    items.push_back(job->to_json(false));
-    last = job->id;
+    page.jobs.push_back(job);
   }
-  return ApiResult::ok(
-      200, {{"jobs", items}, {"next_page_token", more ? nlohmann::json(last) : nlohmann::json()}});
+  return page;
 }
 
 void JobManager::transition_locked(Job& job, JobState to, nlohmann::json extra) {
@@ -444,22 +365,22 @@ void JobManager::append_log(Job& job, const std::string& line) {
   job.log_file.append(rfc3339_now() + " " + line + "\n");
 }
 
-ApiResult JobManager::cancel(const std::string& id) {
+Result<Cancellation> JobManager::cancel(const std::string& id) {
   auto job = find(id);
-  if (!job) return ApiResult::fail(not_found(id));
-  if (read_only()) return ApiResult::fail(*storage_problem_now());
-  int status = 202;
+  if (!job) return job_not_found(id);
+  if (read_only()) return *storage_error_now();
+  bool already_cancelled = false;
   {
     std::lock_guard lock(job->mutex);
     switch (job->state) {
       case JobState::cancelled:
-        status = 200;
+        already_cancelled = true;
         break;
       case JobState::succeeded:
       case JobState::failed:
-        return ApiResult::fail(Problem::make(
-            409, "job-finished",
-            "job " + id + " already " + to_string(job->state) + "; nothing to cancel"));
+        return ServiceError::make(
+            ErrorKind::job_finished,
+            "job " + id + " already " + to_string(job->state) + "; nothing to cancel");
       case JobState::cancelling:
         break;
       case JobState::queued:
@@ -471,19 +392,19 @@ ApiResult JobManager::cancel(const std::string& id) {
       }
     }
   }
-  return ApiResult::ok(status, job->to_json(false));
+  return Cancellation{job, already_cancelled};
 }
 
-ApiResult JobManager::remove(const std::string& id) {
+std::optional<ServiceError> JobManager::remove(const std::string& id) {
   auto job = find(id);
-  if (!job) return ApiResult::fail(not_found(id));
-  if (read_only()) return ApiResult::fail(*storage_problem_now());
+  if (!job) return job_not_found(id);
+  if (read_only()) return storage_error_now();
   {
     std::lock_guard lock(job->mutex);
     if (!is_terminal(job->state))
-      return ApiResult::fail(Problem::make(409, "job-running",
-                                           "job " + id + " is " + to_string(job->state) +
-                                               "; cancel it and wait for cancelled first"));
+      return ServiceError::make(ErrorKind::job_running,
+                                "job " + id + " is " + to_string(job->state) +
+                                    "; cancel it and wait for cancelled first");
   }
   {
     std::lock_guard lock(mutex_);
@@ -494,7 +415,7 @@ ApiResult JobManager::remove(const std::string& id) {
   job->log_file.close();
   store_.remove(id);
   DaemonLog::write(LogLevel::info, "job_deleted", {{"job", id}});
-  return ApiResult::ok(204, nullptr);
+  return std::nullopt;
 }
 
 std::map<std::string, std::int64_t> JobManager::count_by_state() const {
@@ -526,7 +447,10 @@ void JobManager::expire_old_jobs() {
     if (is_terminal(job->state) && job->finished_unix > 0 && job->finished_unix < cutoff)
       old.push_back(job->id);
   }
-  for (const auto& id : old) remove(id);
+  for (const auto& id : old) {
+    if (auto error = remove(id))
+      DaemonLog::write(LogLevel::warn, "expire_failed", {{"job", id}, {"what", error->detail}});
+  }
 }
 
 void JobManager::recover(const std::set<std::string>& stored_sweeps) {
@@ -560,7 +484,7 @@ void JobManager::recover(const std::set<std::string>& stored_sweeps) {
     std::lock_guard lock(job->mutex);
     if (!is_terminal(job->state)) {
       if (!job->load_scene_locked()) {
-        job->error = {{"kind", "interrupted"},
+        job->error = {{"kind", to_string(FailureKind::interrupted)},
                       {"message", "the stored scene no longer parses after the restart"}};
         transition_locked(*job, JobState::failed, {{"error", job->error}});
       }
@@ -629,12 +553,10 @@ std::optional<Failure> JobManager::admit(const std::string& id) {
   if (config_.max_disk == 0) return std::nullopt;
   const std::uint64_t used = store_.disk_usage();
   if (used < config_.max_disk) return std::nullopt;
-  Failure f;
-  f.kind = "resource_limit";
-  f.message = "the job store holds " + std::to_string(used) + " bytes, at or above --max-disk " +
-              std::to_string(config_.max_disk);
-  f.hint = "delete finished jobs (DELETE /v1/jobs/{id}) or raise --max-disk";
-  return f;
+  return make_failure(FailureKind::resource_limit,
+                      "the job store holds " + std::to_string(used) +
+                          " bytes, at or above --max-disk " + std::to_string(config_.max_disk),
+                      "delete finished jobs (DELETE /v1/jobs/{id}) or raise --max-disk");
 }
 
 void JobManager::on_started(const std::string& id,
@@ -707,7 +629,7 @@ void JobManager::on_finished(const std::string& id, const RunOutcome& outcome) {
       transition_locked(*job, JobState::succeeded);
       break;
     case RunOutcome::Kind::failed: {
-      Failure f = outcome.failure.value_or(Failure{"internal", "the run failed", {}, {}, {}});
+      Failure f = outcome.failure.value_or(make_failure(FailureKind::internal, "the run failed"));
       job->error = json::to_json(f);
       append_log(*job, "failed: " + f.kind + ": " + f.message);
       transition_locked(*job, JobState::failed, {{"error", job->error}});

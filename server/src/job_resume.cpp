@@ -20,32 +20,28 @@ bool JobManager::reattach(Job& job) {
   return true;
 }
 
-ApiResult JobManager::resume(const std::string& id) {
+Result<std::shared_ptr<Job>> JobManager::resume(const std::string& id) {
   auto job = find(id);
-  if (!job) return ApiResult::fail(not_found(id));
-  if (draining()) {
-    Problem p = Problem::make(503, "shutting-down", "the service is shutting down");
-    p.retry_after_s = 5;
-    return ApiResult::fail(p);
-  }
+  if (!job) return job_not_found(id);
+  if (draining())
+    return ServiceError::make(ErrorKind::shutting_down, "the service is shutting down");
   {
     std::lock_guard lock(job->mutex);
     const JobState previous = job->state;
     if (previous == JobState::succeeded)
-      return ApiResult::fail(
-          Problem::make(409, "job-not-resumable",
-                        "job " + id +
-                            " succeeded; nothing to resume (start a new job from its final state "
-                            "with particles.from_job)"));
+      return ServiceError::make(
+          ErrorKind::job_not_resumable,
+          "job " + id +
+              " succeeded; nothing to resume (start a new job from its final state with "
+              "particles.from_job)");
     if (!is_terminal(previous))
-      return ApiResult::fail(
-          Problem::make(409, "job-not-resumable",
-                        "job " + id + " is " + to_string(previous) +
-                            "; only failed or cancelled jobs resume (cancel it first)"));
+      return ServiceError::make(ErrorKind::job_not_resumable,
+                                "job " + id + " is " + to_string(previous) +
+                                    "; only failed or cancelled jobs resume (cancel it first)");
     // A finished job released its scene (Job::release_finished_locked): read it again.
     if (!job->load_scene_locked())
-      return ApiResult::fail(Problem::make(
-          409, "job-not-resumable", "job " + id + ": its stored scene.json no longer parses"));
+      return ServiceError::make(ErrorKind::job_not_resumable,
+                                "job " + id + ": its stored scene.json no longer parses");
     JobSpec spec = spec_for(*job);
     spec.resume = true;
     spec.logged_observables = job->events.count("observables");
@@ -53,7 +49,7 @@ ApiResult JobManager::resume(const std::string& id) {
     const bool from_checkpoint =
         std::filesystem::exists(std::filesystem::path(job->dir) / "checkpoint.h5", ec);
     if (executor_->submit(std::move(spec), false) != SubmitResult::accepted)
-      return ApiResult::fail(queue_full_problem());
+      return queue_full_error();
     nlohmann::json previous_error = job->error;
     job->error = nullptr;
     job->summary = nullptr;
@@ -71,9 +67,7 @@ ApiResult JobManager::resume(const std::string& id) {
   }
   metrics_.count_resumed();
   DaemonLog::write(LogLevel::info, "job_resume_requested", {{"job", id}});
-  ApiResult r = ApiResult::ok(202, job->to_json(false));
-  r.headers["Location"] = "/v1/jobs/" + id;
-  return r;
+  return job;
 }
 
 }  // namespace shearcell::server

@@ -14,17 +14,10 @@
 #include "shearcell/io/trajectory_writer.h"
 #include "shearcell/json/scene_codec.h"
 #include "shearcell/server/durable_file.h"
+#include "shearcell/server/failure_kind.h"
 
 namespace shearcell::server {
 namespace {
-
-Failure make_failure(std::string kind, std::string message, std::string hint = {}) {
-  Failure f;
-  f.kind = std::move(kind);
-  f.message = std::move(message);
-  f.hint = std::move(hint);
-  return f;
-}
 
 // The engine reports to this observer; it records first (files and the analysis, both
 // through the recorder), then tells the service.
@@ -90,7 +83,7 @@ class ForwardingObserver : public RunObserver {
     const double elapsed = std::chrono::duration<double>(now - started_).count();
     if (spec_.max_seconds > 0 && elapsed > spec_.max_seconds) {
       limit_failure_ = make_failure(
-          "resource_limit",
+          FailureKind::resource_limit,
           "the job ran for " + std::to_string(static_cast<long long>(elapsed)) +
               " s, beyond the service's wall-clock limit of " +
               std::to_string(static_cast<long long>(spec_.max_seconds)) + " s (--max-job-seconds)",
@@ -100,7 +93,7 @@ class ForwardingObserver : public RunObserver {
       const std::uint64_t used = DurableFile::tree_size(spec_.store_dir);
       if (used > spec_.max_disk)
         limit_failure_ = make_failure(
-            "resource_limit",
+            FailureKind::resource_limit,
             "the job store reached " + std::to_string(used) +
                 " bytes while this job wrote, beyond "
                 "--max-disk " +
@@ -167,7 +160,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
       try {
         snap = io::read_checkpoint(checkpoint);
       } catch (const std::exception& e) {
-        out.failure = make_failure("interrupted",
+        out.failure = make_failure(FailureKind::interrupted,
                                    std::string("cannot resume from the checkpoint: ") + e.what(),
                                    "resubmit the scene");
         return out;
@@ -196,7 +189,7 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
       }
     }
     if (!sim) {
-      out.failure = make_failure("internal", "the engine did not build the simulation");
+      out.failure = make_failure(FailureKind::internal, "the engine did not build the simulation");
       return out;
     }
     if (sim->setup_failure()) {
@@ -217,9 +210,9 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
     }
     if (observer.nonfinite_step()) {
       out.kind = RunOutcome::Kind::failed;
-      Failure f =
-          make_failure("numerical_instability", "an observable record held a non-finite number",
-                       "reduce integration.dt_fraction or check the stiffness");
+      Failure f = make_failure(FailureKind::numerical_instability,
+                               "an observable record held a non-finite number",
+                               "reduce integration.dt_fraction or check the stiffness");
       f.step = observer.nonfinite_step();
       out.failure = f;
       return out;
@@ -235,7 +228,8 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
         break;
       case RunStatus::failed:
         out.kind = RunOutcome::Kind::failed;
-        out.failure = result.failure.value_or(make_failure("internal", "the run failed"));
+        out.failure =
+            result.failure.value_or(make_failure(FailureKind::internal, "the run failed"));
         break;
       case RunStatus::cancelled:
         out.kind =
@@ -245,10 +239,10 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
   } catch (const std::exception& e) {
     out.kind = RunOutcome::Kind::failed;
     out.failure = disk_full(spec.job_dir, e)
-                      ? make_failure("resource_limit",
+                      ? make_failure(FailureKind::resource_limit,
                                      std::string("the data directory's disk is full: ") + e.what(),
                                      "free space or delete finished jobs, then resubmit")
-                      : make_failure("internal", e.what());
+                      : make_failure(FailureKind::internal, e.what());
     return out;
   }
   if (out.kind == RunOutcome::Kind::succeeded || out.kind == RunOutcome::Kind::cancelled ||

@@ -7,6 +7,7 @@
 
 #include "shearcell/json/scene_codec.h"
 #include "shearcell/server/daemon_log.h"
+#include "shearcell/server/failure_kind.h"
 
 namespace shearcell::server {
 namespace fs = std::filesystem;
@@ -22,7 +23,8 @@ nlohmann::json failure_to_json(const Failure& f) {
 
 Failure failure_from_json(const nlohmann::json& j) {
   Failure f;
-  f.kind = j.value("kind", "internal");
+  // A kind no version of the service writes reads as internal, the message kept.
+  f.kind = to_string(failure_kind_from_string(j.value("kind", "")).value_or(FailureKind::internal));
   f.message = j.value("message", "");
   f.hint = j.value("hint", "");
   if (j.contains("step") && j["step"].is_number_integer()) f.step = j["step"].get<std::int64_t>();

@@ -2,8 +2,6 @@
 
 #include <httplib.h>
 
-#include <cerrno>
-#include <cstring>
 #include <map>
 
 namespace shearcell::server {
@@ -26,6 +24,7 @@ std::string problem_title(const std::string& slug) {
       {"job-finished", "The job has already finished"},
       {"job-not-finished", "The job has not finished"},
       {"job-running", "The job is still running"},
+      {"job-not-resumable", "Only a failed or cancelled job can be resumed"},
       {"no-trajectory", "The job has no trajectory"},
       {"analysis-unavailable", "No sheared strain to analyse yet"},
       {"frame-not-found", "No such stored frame"},
@@ -95,23 +94,49 @@ Problem Problem::for_status(int status) {
   return make(status, "bad-request", "the request was not accepted");
 }
 
-Problem storage_problem(int os_error, const std::string& what) {
-  if (os_error == ENOSPC || os_error == EDQUOT) {
-    Problem p =
-        Problem::make(507, "insufficient-storage",
-                      what + ": the data directory's disk is full (" + std::strerror(os_error) +
-                          "); nothing was stored. Delete finished jobs "
-                          "(DELETE /v1/jobs/{id}) or free space, then retry");
-    p.retry_after_s = 60;
-    return p;
+ProblemType problem_type(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::job_not_found:
+      return {404, "job-not-found", std::nullopt};
+    case ErrorKind::sweep_not_found:
+      return {404, "sweep-not-found", std::nullopt};
+    case ErrorKind::invalid_scene:
+      return {422, "invalid-scene", std::nullopt};
+    case ErrorKind::invalid_request:
+      return {422, "invalid-request", std::nullopt};
+    case ErrorKind::limit_exceeded:
+      return {422, "limit-exceeded", std::nullopt};
+    case ErrorKind::idempotency_key_reused:
+      return {422, "idempotency-key-reused", std::nullopt};
+    case ErrorKind::job_finished:
+      return {409, "job-finished", std::nullopt};
+    case ErrorKind::job_running:
+      return {409, "job-running", std::nullopt};
+    case ErrorKind::job_not_resumable:
+      return {409, "job-not-resumable", std::nullopt};
+    case ErrorKind::queue_full:
+      return {503, "queue-full", 5};
+    case ErrorKind::shutting_down:
+      return {503, "shutting-down", 5};
+    case ErrorKind::read_only:
+      return {503, "read-only", 60};
+    case ErrorKind::disk_full:
+      return {507, "insufficient-storage", 60};
+    case ErrorKind::store_busy:
+      return {503, "storage-unavailable", 5};
+    case ErrorKind::store_unwritable:
+      return {503, "storage-unavailable", 60};
   }
-  const bool transient = os_error == EMFILE || os_error == ENFILE || os_error == ENOMEM;
-  Problem p = Problem::make(
-      503, "storage-unavailable",
-      what + ": " + std::strerror(os_error) + "; nothing was stored. " +
-          (transient ? "The service is short of file descriptors or memory; retry shortly"
-                     : "The data directory cannot be written; the operator must fix it"));
-  p.retry_after_s = transient ? 5 : 60;
+  return {};
+}
+
+Problem to_problem(const ServiceError& error) {
+  const ProblemType type = problem_type(error.kind);
+  Problem p = type.status == 0 ? Problem::make(500, "internal", error.detail)
+                               : Problem::make(type.status, type.slug, error.detail);
+  p.errors = error.errors;
+  p.limit = error.limit;
+  p.retry_after_s = type.retry_after_s;
   return p;
 }
 

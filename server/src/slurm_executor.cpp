@@ -3,11 +3,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 #include "shearcell/server/daemon_log.h"
 #include "shearcell/server/durable_file.h"
+#include "shearcell/server/failure_kind.h"
 #include "shearcell/server/node_run_files.h"
 #include "shearcell/server/slurm_cli.h"
 
@@ -64,11 +64,6 @@ std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
 }
 
 /// The last non-empty line of the batch job's output (the runner's own diagnostic).
@@ -424,21 +419,22 @@ void SlurmExecutor::finish(Tracked& t, const std::string& state, const std::stri
   const std::string tail = said.empty() ? "" : "; its output ends: " + said;
   const std::string reason_text =
       reason.empty() || reason == "None" ? "" : " (reason " + reason + ")";
-  auto fail = [&](const std::string& kind, const std::string& message, const std::string& hint) {
+  auto fail = [&](FailureKind kind, const std::string& message, const std::string& hint) {
     out.kind = RunOutcome::Kind::failed;
-    out.failure = Failure{kind, message, std::nullopt, std::nullopt, hint};
-    if (kind != "slurm_submit") metrics_.count_slurm_failure(kind);
+    out.failure = make_failure(kind, message, hint);
+    if (kind != FailureKind::slurm_submit) metrics_.count_slurm_failure(to_string(kind));
   };
   const std::string resume_hint =
       "POST /v1/jobs/" + t.id + "/resume continues it from its last checkpoint";
   if (state == "SUBMIT_FAILED") {
-    fail("slurm_submit", reason,
+    fail(FailureKind::slurm_submit, reason,
          "check --slurm-partition/--slurm-account/--slurm-time-limit against the cluster's "
          "limits (sinfo, sacctmgr), then POST /v1/jobs/" +
              t.id + "/resume");
   } else if (state == "COMPLETED") {
     if (!exit || exit->kind != RunOutcome::Kind::succeeded)
-      fail("internal", where + " COMPLETED but left no successful exit record in " + t.dir + tail,
+      fail(FailureKind::internal,
+           where + " COMPLETED but left no successful exit record in " + t.dir + tail,
            "check that the shared directory is the same path on the nodes");
   } else if (state == "CANCELLED") {
     out.kind = RunOutcome::Kind::cancelled;
@@ -448,11 +444,11 @@ void SlurmExecutor::finish(Tracked& t, const std::string& state, const std::stri
                                   " was cancelled outside shearcelld (scancel or an "
                                   "administrator)" +
                                   reason_text;
-      out.failure = Failure{"cancelled", message, std::nullopt, std::nullopt, resume_hint};
+      out.failure = make_failure(FailureKind::cancelled, message, resume_hint);
       listener_.on_log(t.id, message);
     }
   } else if (state == "TIMEOUT") {
-    fail("time_limit",
+    fail(FailureKind::time_limit,
          where + " reached its time limit (--slurm-time-limit " + config_.slurm.time_limit +
              ") at step " + std::to_string(out.cursor.step) +
              (exit ? "; it wrote a checkpoint" : "; it was killed before its exit record"),
@@ -461,19 +457,21 @@ void SlurmExecutor::finish(Tracked& t, const std::string& state, const std::stri
     // The run itself failed (numerical instability, ...): its own diagnostic stands.
   } else if (state == "UNKNOWN") {
     if (!exit)
-      fail("lost",
+      fail(FailureKind::lost,
            where + " is no longer known to Slurm and left no exit record in " + t.dir +
                " (a node failure, or the daemon was down longer than MinJobAge)" + tail,
            resume_hint);
   } else {
     // FAILED without an exit record, NODE_FAIL, OUT_OF_MEMORY, PREEMPTED, BOOT_FAIL, ...
-    const std::string kind = state == "NODE_FAIL"       ? "node_failure"
-                             : state == "OUT_OF_MEMORY" ? "out_of_memory"
-                             : state == "PREEMPTED"     ? "preempted"
-                             : state == "FAILED"        ? "slurm_failed"
-                                                        : "slurm_" + lower(state);
+    // Any other end state (REVOKED, ...) is slurm_failed; the message names the state.
+    const FailureKind kind = state == "NODE_FAIL"       ? FailureKind::node_failure
+                             : state == "OUT_OF_MEMORY" ? FailureKind::out_of_memory
+                             : state == "PREEMPTED"     ? FailureKind::preempted
+                             : state == "BOOT_FAIL"     ? FailureKind::slurm_boot_fail
+                             : state == "DEADLINE"      ? FailureKind::slurm_deadline
+                                                        : FailureKind::slurm_failed;
     fail(kind, where + " ended " + state + reason_text + tail,
-         kind == "slurm_failed" ? "see " + t.record.output : resume_hint);
+         state == "FAILED" ? "see " + t.record.output : resume_hint);
   }
   {
     // Only this attempt: a resume may already have put the next one in its place.

@@ -10,9 +10,6 @@
 namespace shearcell::server {
 namespace {
 
-constexpr std::size_t kMaxValues = 100;
-constexpr std::size_t kMaxSeeds = 32;
-
 // Mean over seeds; the error is the larger of the seeds' spread (3 standard errors, the
 // paper's convention) and the per-run errors propagated through the mean.
 nlohmann::json combine(const std::vector<nlohmann::json>& estimates) {
@@ -36,11 +33,14 @@ nlohmann::json combine(const std::vector<nlohmann::json>& estimates) {
 
 }  // namespace
 
-Problem SweepManager::not_found(const std::string& id) {
-  if (!IdGenerator::valid(id, 's'))
-    return Problem::make(404, "sweep-not-found",
-                         "'" + id.substr(0, 64) + "' is not a sweep id (s + 20 hex digits)");
-  return Problem::make(404, "sweep-not-found", "no sweep " + id);
+ServiceError SweepManager::sweep_not_found(const std::string& id) {
+  if (!IdGenerator::valid(id, 's')) {
+    // Through a local: GCC 12 sees a false -Wrestrict in "'" + id.substr(...) here.
+    const std::string shown = id.substr(0, 64);
+    return ServiceError::make(ErrorKind::sweep_not_found,
+                              "'" + shown + "' is not a sweep id (s + 20 hex digits)");
+  }
+  return ServiceError::make(ErrorKind::sweep_not_found, "no sweep " + id);
 }
 
 std::set<std::string> SweepManager::recover() {
@@ -58,117 +58,50 @@ std::size_t SweepManager::count() const {
   return sweeps_.size();
 }
 
-ApiResult SweepManager::create(const nlohmann::json& body) {
-  std::vector<ProblemFieldError> errors;
-  if (!body.is_object()) {
-    Problem p = Problem::make(422, "invalid-request", "a sweep is a JSON object");
-    p.errors.push_back({"", "must be an object {scene, parameter, values, seeds?, fit?}"});
-    return ApiResult::fail(p);
-  }
-  static const std::set<std::string> known{"scene", "parameter", "values", "seeds", "fit", "tags"};
-  for (const auto& [k, v] : body.items())
-    if (!known.count(k)) errors.push_back({"/" + k, "unknown field"});
-  if (!body.contains("scene") || !body["scene"].is_object())
-    errors.push_back({"/scene", "required: the base scene (an object)"});
-  std::optional<nlohmann::json::json_pointer> pointer;
-  if (!body.contains("parameter") || !body["parameter"].is_string()) {
-    errors.push_back(
-        {"/parameter",
-         "required: a JSON Pointer into the scene, e.g. /contact/rotation_threshold/mu_c"});
-  } else {
-    try {
-      pointer.emplace(body["parameter"].get<std::string>());
-      if (body["parameter"].get<std::string>().empty())
-        errors.push_back({"/parameter", "must point into the scene, not be the scene"});
-    } catch (const std::exception&) {
-      errors.push_back({"/parameter", "not a valid JSON Pointer (RFC 6901)"});
-    }
-  }
-  if (!body.contains("values") || !body["values"].is_array() || body["values"].empty())
-    errors.push_back({"/values", "required: a non-empty array"});
-  else if (body["values"].size() > kMaxValues)
-    errors.push_back({"/values", "at most " + std::to_string(kMaxValues) + " values"});
-  std::vector<std::optional<std::uint64_t>> seeds{std::nullopt};
-  if (body.contains("seeds")) {
-    const auto& s = body["seeds"];
-    if (!s.is_array() || s.empty() || s.size() > kMaxSeeds) {
-      errors.push_back({"/seeds", "an array of 1-" + std::to_string(kMaxSeeds) + " seeds"});
-    } else {
-      seeds.clear();
-      for (std::size_t i = 0; i < s.size(); ++i) {
-        if (!s[i].is_number_unsigned())
-          errors.push_back({"/seeds/" + std::to_string(i), "must be an integer >= 0"});
-        else
-          seeds.push_back(s[i].get<std::uint64_t>());
-      }
-    }
-  }
-  std::string fit = "none";
-  if (body.contains("fit")) {
-    if (!body["fit"].is_string() ||
-        (body["fit"] != "saturating_exponential" && body["fit"] != "none"))
-      errors.push_back({"/fit", "one of saturating_exponential, none"});
-    else
-      fit = body["fit"].get<std::string>();
-  }
-  if (fit == "saturating_exponential" && body.contains("values") && body["values"].is_array())
-    for (std::size_t i = 0; i < body["values"].size(); ++i)
-      if (!body["values"][i].is_number())
-        errors.push_back({"/values/" + std::to_string(i), "must be a number to be fitted"});
-  std::map<std::string, std::string> base_tags;
-  // The same rules as a job's tags: they become the tags of every job of the sweep.
-  if (body.contains("tags")) JobManager::parse_tags(body["tags"], base_tags, errors);
-  if (!errors.empty()) {
-    Problem p = Problem::make(422, "invalid-request", "the sweep request is invalid");
-    p.errors = std::move(errors);
-    return ApiResult::fail(p);
-  }
-  if (jobs_.draining()) {
-    Problem p = Problem::make(503, "shutting-down", "the service is shutting down");
-    p.retry_after_s = 5;
-    return ApiResult::fail(p);
-  }
-  if (auto problem = jobs_.storage_problem_now()) return ApiResult::fail(*problem);
+Result<nlohmann::json> SweepManager::create(SweepRequest request) {
+  if (auto error = jobs_.intake_error_now()) return *error;
 
   // Every job's scene is built and validated before any job exists: all or nothing.
-  const auto& values = body["values"];
+  const nlohmann::json::json_pointer pointer(request.parameter);
+  const auto& values = request.values;
   std::vector<std::tuple<nlohmann::json, std::optional<std::uint64_t>, PreparedScene>> planned;
   for (std::size_t vi = 0; vi < values.size(); ++vi) {
-    for (const auto& seed : seeds) {
-      nlohmann::json doc = body["scene"];
+    for (const auto& seed : request.seed_list) {
+      nlohmann::json doc = request.scene;
       try {
-        doc[*pointer] = values[vi];
+        doc[pointer] = values[vi];
       } catch (const std::exception& e) {
-        Problem p = Problem::make(422, "invalid-request", "the parameter cannot be set");
-        p.errors.push_back({"/parameter", std::string("cannot set it in the scene: ") + e.what()});
-        return ApiResult::fail(p);
+        ServiceError error =
+            ServiceError::make(ErrorKind::invalid_request, "the parameter cannot be set");
+        error.errors.push_back(
+            {"/parameter", std::string("cannot set it in the scene: ") + e.what()});
+        return error;
       }
       if (seed) doc["seed"] = *seed;
       PreparedScene prepared;
-      if (auto problem = jobs_.prepare(doc, "/scene", prepared)) {
-        problem->detail +=
-            " (with " + body["parameter"].get<std::string>() + " = " + values[vi].dump() + ")";
-        return ApiResult::fail(*problem);
+      if (auto error = jobs_.prepare(doc, "/scene", prepared)) {
+        error->detail += " (with " + request.parameter + " = " + values[vi].dump() + ")";
+        return *error;
       }
       planned.emplace_back(values[vi], seed, std::move(prepared));
     }
   }
   std::lock_guard create_lock(create_mutex_);
   if (jobs_.free_slots() < planned.size()) {
-    Problem p = jobs_.queue_full_problem();
-    p.detail = "the sweep needs " + std::to_string(planned.size()) + " queue slots, " +
-               std::to_string(jobs_.free_slots()) + " are free";
-    return ApiResult::fail(p);
+    ServiceError error = jobs_.queue_full_error();
+    error.detail = "the sweep needs " + std::to_string(planned.size()) + " queue slots, " +
+                   std::to_string(jobs_.free_slots()) + " are free";
+    return error;
   }
   const std::string id = IdGenerator::next('s');
   nlohmann::json sweep = {{"id", id},
                           {"created_at", rfc3339_now()},
-                          {"parameter", body["parameter"]},
+                          {"parameter", request.parameter},
                           {"values", values},
-                          {"seeds", body.value("seeds", nlohmann::json())},
-                          {"fit", fit},
-                          {"scene", body["scene"]},
-                          {"tags", base_tags},
+                          {"seeds", request.seeds},
+                          {"fit", request.fit},
+                          {"scene", request.scene},
+                          {"tags", request.tags},
                           {"cancel_requested", false},
                           {"jobs", nlohmann::json::array()}};
   // The sweep document is the commit: its jobs are queued only once it is stored, and a
@@ -176,7 +109,7 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
   std::vector<std::shared_ptr<Job>> created;
   try {
     for (auto& [value, seed, prepared] : planned) {
-      std::map<std::string, std::string> tags = base_tags;
+      std::map<std::string, std::string> tags = request.tags;
       tags["sweep"] = id;
       tags["sweep_value"] = value.dump();
       if (seed) tags["sweep_seed"] = std::to_string(*seed);
@@ -188,7 +121,7 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
     store_.save_sweep(id, sweep);
   } catch (const StoreError& e) {
     for (const auto& job : created) jobs_.discard(job->id);
-    return ApiResult::fail(storage_problem(e.os_error(), e.what()));
+    return store_error(e.os_error(), e.what());
   }
   // The executor may run the sweep's jobs as one unit (a Slurm job array): they are
   // submitted together when the batch closes.
@@ -201,9 +134,7 @@ ApiResult SweepManager::create(const nlohmann::json& body) {
   }
   DaemonLog::write(LogLevel::info, "sweep_created",
                    {{"sweep", id}, {"jobs", sweep["jobs"].size()}});
-  ApiResult r = ApiResult::ok(201, view(sweep));
-  r.headers["Location"] = "/v1/sweeps/" + id;
-  return r;
+  return view(sweep);
 }
 
 namespace {
@@ -358,25 +289,25 @@ nlohmann::json SweepManager::view(const nlohmann::json& sweep) const {
           {"fit", fit}};
 }
 
-ApiResult SweepManager::get(const std::string& id) const {
-  if (!IdGenerator::valid(id, 's')) return ApiResult::fail(not_found(id));
+Result<nlohmann::json> SweepManager::get(const std::string& id) const {
+  if (!IdGenerator::valid(id, 's')) return sweep_not_found(id);
   nlohmann::json sweep;
   {
     std::lock_guard lock(mutex_);
     auto it = sweeps_.find(id);
-    if (it == sweeps_.end()) return ApiResult::fail(not_found(id));
+    if (it == sweeps_.end()) return sweep_not_found(id);
     sweep = it->second;
   }
-  return ApiResult::ok(200, view(sweep));
+  return view(sweep);
 }
 
-ApiResult SweepManager::cancel(const std::string& id) {
-  if (!IdGenerator::valid(id, 's')) return ApiResult::fail(not_found(id));
+Result<SweepCancellation> SweepManager::cancel(const std::string& id) {
+  if (!IdGenerator::valid(id, 's')) return sweep_not_found(id);
   nlohmann::json sweep;
   {
     std::lock_guard lock(mutex_);
     auto it = sweeps_.find(id);
-    if (it == sweeps_.end()) return ApiResult::fail(not_found(id));
+    if (it == sweeps_.end()) return sweep_not_found(id);
     it->second["cancel_requested"] = true;
     sweep = it->second;
   }
@@ -386,9 +317,10 @@ ApiResult SweepManager::cancel(const std::string& id) {
     auto job = jobs_.find(entry.value("job_id", ""));
     if (!job || is_terminal(job->current_state())) continue;
     if (job->current_state() != JobState::cancelling) any = true;
-    jobs_.cancel(job->id);
+    // A job that finished meanwhile refuses the cancel (job_finished): nothing to do.
+    (void)jobs_.cancel(job->id);
   }
-  return ApiResult::ok(any ? 202 : 200, view(sweep));
+  return SweepCancellation{view(sweep), any};
 }
 
 }  // namespace shearcell::server

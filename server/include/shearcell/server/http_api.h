@@ -1,13 +1,12 @@
-// The HTTP surface of service.md on cpp-httplib: routing, body and query parsing,
-// authentication, problem+json errors, streams. Handlers only parse and answer; the job
-// work is the JobManager's and the simulations run on the executor's threads.
+// The HTTP surface of service.md on cpp-httplib: the server's settings, authentication,
+// request logging, problem+json for errors and unknown methods, and the routes of each
+// resource (server/src/*_routes.cpp). Handlers only parse and answer; the job work is the
+// JobManager's and the simulations run on the executor's threads.
 #pragma once
 
 #include <atomic>
-#include <chrono>
 #include <functional>
-#include <nlohmann/json.hpp>
-#include <string>
+#include <memory>
 
 #include "shearcell/server/job_manager.h"
 #include "shearcell/server/metrics.h"
@@ -21,10 +20,13 @@ class Server;
 
 namespace shearcell::server {
 
+struct RouteContext;
+
 class HttpApi {
  public:
   HttpApi(const ServerConfig& config, JobManager& jobs, SweepManager& sweeps, Metrics& metrics,
           StreamGate& gate, std::function<MetricGauges()> gauges);
+  ~HttpApi();
   /// Routes, handlers and the server settings (pool size, body limit, timeouts, sockets).
   void install(httplib::Server& server);
   /// Ends open streams and long-polls promptly (shutdown).
@@ -33,12 +35,9 @@ class HttpApi {
  private:
   const ServerConfig& config_;
   JobManager& jobs_;
-  SweepManager& sweeps_;
   Metrics& metrics_;
-  StreamGate& gate_;
-  std::function<MetricGauges()> gauges_;
   std::atomic<bool> stopping_{false};
-  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::unique_ptr<RouteContext> routes_;  ///< what the resources' handlers use
 };
 
 }  // namespace shearcell::server

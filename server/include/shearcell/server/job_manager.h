@@ -1,6 +1,7 @@
 // The job registry and its state machine: validates and creates jobs, keeps them durable
 // in the JobStore, hands specs to the Executor and turns what runs report into status
-// changes and events. HTTP handlers call it; it never runs a simulation itself.
+// changes and events. The HTTP routes (job_routes.cpp) parse requests and call it; it
+// answers jobs or domain errors (service_error.h), never HTTP, and never runs a simulation.
 #pragma once
 
 #include <atomic>
@@ -14,12 +15,12 @@
 #include <vector>
 
 #include "shearcell/json/scene_codec.h"
-#include "shearcell/server/api_result.h"
 #include "shearcell/server/executor.h"
 #include "shearcell/server/job.h"
 #include "shearcell/server/job_store.h"
 #include "shearcell/server/metrics.h"
 #include "shearcell/server/server_config.h"
+#include "shearcell/server/service_error.h"
 
 namespace shearcell::server {
 
@@ -30,11 +31,35 @@ struct PreparedScene {
   std::string packing_path;
 };
 
+/// POST /v1/jobs, parsed: the scene (bare, or the `scene` member of {scene, tags}).
+struct JobRequest {
+  nlohmann::json scene;
+  std::string scene_pointer;  ///< where the scene is in the body: "" or "/scene"
+  std::map<std::string, std::string> tags;
+  std::string idempotency_key;
+  std::string body_hash;  ///< identifies the body for the idempotency key
+};
+
+struct Submission {
+  std::shared_ptr<Job> job;
+  bool replayed = false;  ///< the idempotency key's earlier job, not a new one
+};
+
+struct Cancellation {
+  std::shared_ptr<Job> job;
+  bool already_cancelled = false;
+};
+
 struct JobListQuery {
   std::optional<JobState> state;
   std::vector<std::pair<std::string, std::string>> tags;
   std::size_t limit = 50;
   std::string page_token;
+};
+
+struct JobPage {
+  std::vector<std::shared_ptr<Job>> jobs;  ///< newest first
+  std::optional<std::string> next_page_token;
 };
 
 class JobManager : public JobListener {
@@ -55,14 +80,15 @@ class JobManager : public JobListener {
   bool read_only() const;
   /// Why the store cannot take new work now (read-only mode, or a disk with less than a
   /// mebibyte free), or nothing.
-  std::optional<Problem> storage_problem_now() const;
+  std::optional<ServiceError> storage_error_now() const;
+  /// shutting_down while draining, else storage_error_now().
+  std::optional<ServiceError> intake_error_now() const;
   bool draining() const { return draining_.load(); }
 
-  /// POST /v1/jobs with the parsed body.
-  ApiResult submit(const nlohmann::json& body, const std::string& idempotency_key);
+  Result<Submission> submit(JobRequest request);
   /// Checks a scene document; errors carry pointers prefixed with `pointer_prefix`.
-  std::optional<Problem> prepare(const nlohmann::json& scene_doc, const std::string& pointer_prefix,
-                                 PreparedScene& out) const;
+  std::optional<ServiceError> prepare(const nlohmann::json& scene_doc,
+                                      const std::string& pointer_prefix, PreparedScene& out) const;
   /// Creates a job from a prepared scene (sweeps call this); throws StoreError on store
   /// failure, leaving nothing behind. enqueue_now = false: stored and listed but not
   /// queued until enqueue() (a sweep queues its jobs once its document is stored).
@@ -72,21 +98,21 @@ class JobManager : public JobListener {
   void enqueue(const std::shared_ptr<Job>& job);
   /// Forgets and deletes a job that was created but never queued.
   void discard(const std::string& id);
-  /// Queue slots left (submissions beyond them get 503).
+  /// Queue slots left (submissions beyond them are refused with queue_full).
   std::size_t free_slots() const;
-  Problem queue_full_problem() const;
+  ServiceError queue_full_error() const;
 
   std::shared_ptr<Job> find(const std::string& id) const;
-  ApiResult get(const std::string& id) const;
-  ApiResult list(const JobListQuery& q) const;
-  ApiResult cancel(const std::string& id);
-  /// POST /v1/jobs/{id}/resume: a failed or cancelled job continues from its last
-  /// checkpoint (job_resume.cpp).
-  ApiResult resume(const std::string& id);
+  /// The job, or job_not_found saying whether the id is malformed or unknown.
+  Result<std::shared_ptr<Job>> lookup(const std::string& id) const;
+  JobPage list(const JobListQuery& q) const;
+  Result<Cancellation> cancel(const std::string& id);
+  /// A failed or cancelled job continues from its last checkpoint (job_resume.cpp).
+  Result<std::shared_ptr<Job>> resume(const std::string& id);
   /// A sweep's jobs are created between these: the executor may run them as one unit.
   void begin_batch() { executor_->begin_batch(); }
   void end_batch() { executor_->end_batch(); }
-  ApiResult remove(const std::string& id);
+  std::optional<ServiceError> remove(const std::string& id);
   std::map<std::string, std::int64_t> count_by_state() const;
   /// Deletes finished jobs older than --retain-days.
   void expire_old_jobs();
@@ -99,17 +125,12 @@ class JobManager : public JobListener {
   void on_log(const std::string& id, const std::string& line) override;
   void on_finished(const std::string& id, const RunOutcome& outcome) override;
 
-  static Problem not_found(const std::string& id);
-  /// Checks a request's `tags` (at most 32; names 1-64 of [A-Za-z0-9_.-], so that
-  /// `?tag=KEY:VALUE` can name them; string values up to 256 characters) into `out`;
-  /// errors point at /tags/...
-  static void parse_tags(const nlohmann::json& tags, std::map<std::string, std::string>& out,
-                         std::vector<ProblemFieldError>& errors);
+  static ServiceError job_not_found(const std::string& id);
 
  private:
   /// The estimated work of a validated scene against --max-scene-steps and
-  /// --max-output-bytes (422 limit-exceeded naming the limit and the stage).
-  std::optional<Problem> work_limit_problem(const Scene& scene, const std::string& prefix) const;
+  /// --max-output-bytes (limit_exceeded naming the limit and the stage).
+  std::optional<ServiceError> work_limit_error(const Scene& scene, const std::string& prefix) const;
   JobSpec spec_for(const Job& job) const;
   /// After a restart: true when the executor follows the job where it still runs.
   bool reattach(Job& job);

@@ -7,23 +7,20 @@
 #include <string>
 #include <vector>
 
+#include "shearcell/server/service_error.h"
+
 namespace httplib {
 struct Response;
 }
 
 namespace shearcell::server {
 
-struct ProblemFieldError {
-  std::string pointer;  ///< RFC 6901 pointer into the request body
-  std::string detail;
-};
-
 struct Problem {
   int status = 500;
   std::string slug;  ///< type is "/v1/problems/<slug>" (each documented in api/openapi.yaml)
   std::string title;
   std::string detail;
-  std::vector<ProblemFieldError> errors;
+  std::vector<FieldError> errors;
   std::optional<std::pair<std::string, nlohmann::json>> limit;  ///< {name, value}
   std::optional<int> retry_after_s;
 
@@ -36,10 +33,16 @@ struct Problem {
   static Problem for_status(int status);
 };
 
-/// The answer to a store write that failed with the OS error `os_error`: 507
-/// insufficient-storage for a full disk, 503 storage-unavailable (with Retry-After) for
-/// exhausted descriptors or an unwritable directory. `what` says what failed.
-Problem storage_problem(int os_error, const std::string& what);
+/// How a domain error is answered: its status, problem type and Retry-After.
+struct ProblemType {
+  int status = 0;  ///< 0: the kind has no mapping (a test walks every kind)
+  const char* slug = "";
+  std::optional<int> retry_after_s;
+};
+ProblemType problem_type(ErrorKind kind);
+
+/// The problem+json answer to a domain error: the one place errors become HTTP.
+Problem to_problem(const ServiceError& error);
 
 /// The title every slug carries (the same table documents the OpenAPI problem types).
 std::string problem_title(const std::string& slug);

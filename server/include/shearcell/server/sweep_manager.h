@@ -1,31 +1,51 @@
 // Parameter sweeps: one base scene, a JSON Pointer, values and seeds -> one job per value
 // and seed; the sweep's table aggregates their critical-state averages over seeds and
-// fits mu* against the parameter.
+// fits mu* against the parameter. The routes (sweep_routes.cpp) parse the request; this
+// answers sweeps or domain errors (service_error.h).
 #pragma once
 
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
-#include "shearcell/server/api_result.h"
 #include "shearcell/server/job_manager.h"
 #include "shearcell/server/job_store.h"
+#include "shearcell/server/service_error.h"
 
 namespace shearcell::server {
+
+/// POST /v1/sweeps, parsed and checked field by field (not yet the scenes it makes).
+struct SweepRequest {
+  nlohmann::json scene;   ///< the base scene
+  std::string parameter;  ///< a JSON Pointer into the scene
+  nlohmann::json values;  ///< a non-empty array
+  nlohmann::json seeds;   ///< as given (null when absent), stored with the sweep
+  std::vector<std::optional<std::uint64_t>> seed_list{std::nullopt};  ///< one job per seed
+  std::string fit = "none";
+  std::map<std::string, std::string> tags;
+};
+
+struct SweepCancellation {
+  nlohmann::json sweep;     ///< the sweep's view after the cancel
+  bool cancelling = false;  ///< some job is being cancelled now (else all had finished)
+};
 
 class SweepManager {
  public:
   SweepManager(JobManager& jobs, JobStore& store) : jobs_(jobs), store_(store) {}
   /// Loads the stored sweeps; returns the id of every sweep file (readable or not).
   std::set<std::string> recover();
-  ApiResult create(const nlohmann::json& body);
-  ApiResult get(const std::string& id) const;
-  ApiResult cancel(const std::string& id);
+  /// Every job's scene is built and checked before any job exists: all or nothing.
+  Result<nlohmann::json> create(SweepRequest request);
+  Result<nlohmann::json> get(const std::string& id) const;
+  Result<SweepCancellation> cancel(const std::string& id);
   std::size_t count() const;
 
-  static Problem not_found(const std::string& id);
+  static ServiceError sweep_not_found(const std::string& id);
 
  private:
   nlohmann::json view(const nlohmann::json& sweep) const;
