@@ -9,7 +9,8 @@ add_executable(server_tests ${SERVER_TESTS})
 target_link_libraries(server_tests PRIVATE shearcell_server GTest::gtest_main shearcell_warnings)
 target_include_directories(server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(server_tests PRIVATE
-  SHEARCELL_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+  SHEARCELL_TEST_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes"
+  SHEARCELL_OPENAPI="${CMAKE_SOURCE_DIR}/api/openapi.yaml")
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 LABELS server)
 
 find_program(BASH bash)
