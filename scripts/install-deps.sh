@@ -8,6 +8,7 @@ packages=(
   python3-numpy python3-h5py python3-matplotlib python3-pytest python3-venv
   chromium chromium-driver python3-selenium
   slurm-wlm munge  # tests/slurm: a single-node Slurm for the Slurm executor's tests
+  clang-tidy  # scripts/clang_tidy.sh, run by .ci/run after the tests
 )
 # npm builds the dashboard (web/); a Node.js that already brings its own npm is kept.
 command -v npm >/dev/null 2>&1 || packages+=(npm)
