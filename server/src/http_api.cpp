@@ -87,7 +87,7 @@ void HttpApi::install(httplib::Server& server) {
     }
     p.send(res);
   });
-  server.set_exception_handler([](const Request& req, Response& res, std::exception_ptr ep) {
+  server.set_exception_handler([](const Request& req, Response& res, const std::exception_ptr& ep) {
     std::string what = "unknown exception";
     try {
       if (ep) std::rethrow_exception(ep);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <ranges>
 #include <set>
 
 #include "shearcell/server/daemon_log.h"
@@ -305,7 +306,7 @@ JobPage JobManager::list(const JobListQuery& q) const {
   std::vector<std::shared_ptr<Job>> all;
   {
     std::lock_guard lock(mutex_);
-    for (auto it = jobs_.rbegin(); it != jobs_.rend(); ++it) all.push_back(it->second);
+    for (const auto& entry : std::views::reverse(jobs_)) all.push_back(entry.second);
   }
   JobPage page;
   for (const auto& job : all) {

@@ -179,7 +179,8 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
       if (i + 1 >= args.size()) return fail("option " + key + " needs a value");
       value = args[++i];
     }
-    if (!it->second(value)) return fail("invalid value '" + value + "' for " + key);
+    if (!it->second(value))
+      return fail(std::string("invalid value '").append(value).append("' for ").append(key));
     if (key == "--max-streams") streams_given = true;
     if (key == "--data-dir") data_dir_given = true;
   }

@@ -20,6 +20,9 @@
 
 namespace shearcell::server {
 
+// clang-tidy 14 reports the implicit members of any struct holding nlohmann::json as
+// throwing (json's destructor may allocate); nothing here throws.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct Event {
   std::int64_t seq = 0;
   std::string type;  ///< state, progress, observables, log, end

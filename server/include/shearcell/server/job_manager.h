@@ -25,6 +25,9 @@
 namespace shearcell::server {
 
 /// A scene checked and ready to become a job.
+// clang-tidy 14 reports the implicit members of any struct holding nlohmann::json as
+// throwing (json's destructor may allocate); nothing here throws.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct PreparedScene {
   nlohmann::json doc;
   Scene scene;
@@ -32,6 +35,7 @@ struct PreparedScene {
 };
 
 /// POST /v1/jobs, parsed: the scene (bare, or the `scene` member of {scene, tags}).
+// NOLINTNEXTLINE(bugprone-exception-escape): as PreparedScene
 struct JobRequest {
   nlohmann::json scene;
   std::string scene_pointer;  ///< where the scene is in the body: "" or "/scene"

@@ -37,6 +37,9 @@ struct JobSpec {
   std::string store_dir;
 };
 
+// clang-tidy 14 reports the implicit members of any struct holding nlohmann::json as
+// throwing (json's destructor may allocate); nothing here throws.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct RunOutcome {
   /// interrupted: stopped by a daemon shutdown; the job resumes on the next start.
   enum class Kind { succeeded, failed, cancelled, interrupted };
