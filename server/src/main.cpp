@@ -11,7 +11,9 @@
 #include "shearcell/server/service.h"
 #include "shearcell/version.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_daemon(int argc, char** argv) {
   using namespace shearcell::server;
   std::vector<std::string> args(argv + 1, argv + argc);
   ParsedCommandLine parsed = parse_command_line(args, std::thread::hardware_concurrency());
@@ -51,4 +53,18 @@ int main(int argc, char** argv) {
   DaemonLog::write(LogLevel::info, "signal", {{"signal", sig == SIGTERM ? "SIGTERM" : "SIGINT"}});
   service.stop();
   return 0;
+}
+
+}  // namespace
+
+// An exception that escaped would end the daemon in std::terminate with no word of why.
+int main(int argc, char** argv) {
+  try {
+    return run_daemon(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "shearcelld: fatal: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "shearcelld: fatal: unknown exception\n");
+  }
+  return 1;
 }

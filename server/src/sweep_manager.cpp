@@ -65,11 +65,11 @@ Result<nlohmann::json> SweepManager::create(SweepRequest request) {
   const nlohmann::json::json_pointer pointer(request.parameter);
   const auto& values = request.values;
   std::vector<std::tuple<nlohmann::json, std::optional<std::uint64_t>, PreparedScene>> planned;
-  for (std::size_t vi = 0; vi < values.size(); ++vi) {
+  for (const auto& value : values) {
     for (const auto& seed : request.seed_list) {
       nlohmann::json doc = request.scene;
       try {
-        doc[pointer] = values[vi];
+        doc[pointer] = value;
       } catch (const std::exception& e) {
         ServiceError error =
             ServiceError::make(ErrorKind::invalid_request, "the parameter cannot be set");
@@ -80,10 +80,10 @@ Result<nlohmann::json> SweepManager::create(SweepRequest request) {
       if (seed) doc["seed"] = *seed;
       PreparedScene prepared;
       if (auto error = jobs_.prepare(doc, "/scene", prepared)) {
-        error->detail += " (with " + request.parameter + " = " + values[vi].dump() + ")";
+        error->detail += " (with " + request.parameter + " = " + value.dump() + ")";
         return *error;
       }
-      planned.emplace_back(values[vi], seed, std::move(prepared));
+      planned.emplace_back(value, seed, std::move(prepared));
     }
   }
   std::lock_guard create_lock(create_mutex_);
