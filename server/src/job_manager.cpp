@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <ranges>
 #include <set>
 
 #include "shearcell/server/daemon_log.h"
@@ -306,8 +305,9 @@ JobPage JobManager::list(const JobListQuery& q) const {
   std::vector<std::shared_ptr<Job>> all;
   {
     std::lock_guard lock(mutex_);
-    for (const auto& entry : std::views::reverse(jobs_)) all.push_back(entry.second);
+    for (const auto& [id, job] : jobs_) all.push_back(job);
   }
+  std::reverse(all.begin(), all.end());  // ids grow with time: newest first
   JobPage page;
   for (const auto& job : all) {
     if (!q.page_token.empty() && job->id >= q.page_token) continue;
