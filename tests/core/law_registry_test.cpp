@@ -1,6 +1,6 @@
 // The contact-law table: a law registered in a table is dispatched to by its model, its
 // force pass computes its formula, and a model no table lists gets no pass. The toy law
-// below is registered the way docs/architecture-laws.md describes (its header's content,
+// below is registered the way docs/architecture.md describes (its header's content,
 // then its type in a table), without touching the engine.
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 // k and gamma, elastic(h, R_ij), energy(h, R_ij), overlap_of_force(F, R_ij) and
 // stiffness_at(h, R_ij) (see linear_normal.h).
 // A new normal law: its header in this folder, its type in NormalLaws below, its
-// enumerator in NormalModel (scene.h); docs/architecture-laws.md walks through it.
+// enumerator in NormalModel (scene.h); docs/architecture.md walks through it.
 #pragma once
 
 #include <tuple>

@@ -28,7 +28,7 @@ struct ConnectionLimits {
   double header_timeout_s = 5;  ///< from the first byte of a request to its blank line
   int max_connections_per_client = 8;
   int listen_backlog = 1024;
-  std::size_t max_header_bytes = 64 * 1024;  ///< beyond: 431, closed
+  std::size_t max_header_bytes = std::size_t{64} * 1024;  ///< beyond: 431, closed
 };
 
 class GuardedServer : public httplib::Server {
