@@ -4,11 +4,13 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace shearcell::server::test {
 
@@ -28,6 +30,19 @@ inline int connect_from(const std::string& source, int port) {
     return -1;
   }
   return fd;
+}
+
+/// Closes every connection and returns how many the server had already closed (readable
+/// with nothing to read): what the tests of the header deadline count.
+inline int close_and_count_closed_by_server(const std::vector<int>& fds) {
+  int closed = 0;
+  for (int fd : fds) {
+    char c;
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 0) == 1 && ::recv(fd, &c, 1, MSG_DONTWAIT) <= 0) ++closed;
+    ::close(fd);
+  }
+  return closed;
 }
 
 }  // namespace shearcell::server::test

@@ -443,13 +443,7 @@ TEST_F(Reliability, SlowClientsLoseTheirThreadsAndCannotStarveOthers) {
   EXPECT_LT(waited, 3.0) << "a request waited behind slow clients";
   // Past the deadline the slow connections are closed by the server.
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  int closed = 0;
-  for (int fd : slow) {
-    char c;
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 0) == 1 && ::recv(fd, &c, 1, MSG_DONTWAIT) <= 0) ++closed;
-    ::close(fd);
-  }
+  const int closed = close_and_count_closed_by_server(slow);
   EXPECT_EQ(closed, 16);
   // A fifth connection from one address is refused at once with a problem.
   std::vector<int> held;

@@ -76,13 +76,7 @@ TEST_F(SlowClients, SixtyFourSlowClientsFromSixteenAddressesDoNotDelayStatus) {
   EXPECT_EQ(open, 64);
   // And they are closed at their deadline.
   std::this_thread::sleep_for(std::chrono::milliseconds(5500));
-  int closed = 0;
-  for (int fd : slow) {
-    char c;
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 0) == 1 && ::recv(fd, &c, 1, MSG_DONTWAIT) <= 0) ++closed;
-    ::close(fd);
-  }
+  const int closed = close_and_count_closed_by_server(slow);
   EXPECT_EQ(closed, 64);
 }
 
