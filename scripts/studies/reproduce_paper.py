@@ -19,14 +19,15 @@ strain (every record of the shear, the transient and its peak) goes to OUT/q_ove
 """
 import argparse
 import copy
-import csv
-import math
 import os
 import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "client", "python"))
 from shearcell import Client  # noqa: E402
+
+import reproduction_report as report  # noqa: E402  (beside this script)
+from reproduction_report import read_rows, write_rows  # noqa: E402
 
 PAPER_MU_C = [0, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5, 1, 2]
 QUANTITIES = ["mu_star", "mu_star_bulk", "q_over_p", "blocked_fraction", "mean_abs_omega",
@@ -83,61 +84,10 @@ def shear_scene(prep_id, geometry, strain, reading, dt_fraction, until_critical_
     }
 
 
-def saturating_fit(x, y, err):
-    """Weighted least squares of A - B exp(-C x) over a grid of C (the fit is linear in A,
-    B for fixed C): robust, and the same model as the service's sweep fit."""
-    best = None
-    for k in range(1, 4001):
-        c = 0.05 * k  # C in (0, 200]
-        w = [1 / (e * e) if e > 0 else 1.0 for e in err]
-        g = [math.exp(-c * xi) for xi in x]
-        sw, sg, sgg = sum(w), sum(wi * gi for wi, gi in zip(w, g)), sum(wi * gi * gi for wi, gi in zip(w, g))
-        sy, syg = sum(wi * yi for wi, yi in zip(w, y)), sum(wi * yi * gi for wi, yi, gi in zip(w, y, g))
-        det = sw * sgg - sg * sg
-        if det <= 0:
-            continue
-        a = (sy * sgg - syg * sg) / det
-        b = -(sw * syg - sg * sy) / det
-        chi2 = sum(wi * (yi - (a - b * gi)) ** 2 for wi, yi, gi in zip(w, y, g))
-        if best is None or chi2 < best[3]:
-            best = (a, b, c, chi2)
-    if best is None:
-        return None
-    a, b, c, chi2 = best
-    return {"A": a, "B": b, "C": c, "chi2_reduced": chi2 / max(1, len(x) - 3)}
-
-
-def number(text):
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        return math.nan
-
-
 def row_key(row):
     """What identifies one sheared run across parts of the study."""
     return (row["geometry"], row["reading"], int(row["seed"]), float(row["mu_c"]),
             int(row.get("discs") or 1024), float(row.get("dt_fraction") or 0.02))
-
-
-def read_rows(path):
-    if not os.path.exists(path):
-        return []
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def write_rows(path, rows):
-    if not rows:
-        return
-    fields = []
-    for row in rows:
-        fields += [k for k in row if k not in fields]
-    with open(path + ".tmp", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        w.writerows(rows)
-    os.replace(path + ".tmp", path)
 
 
 def main():
@@ -235,43 +185,12 @@ def main():
         write_rows(table_path, rows)
         write_rows(curve_path, curves)
         print(f"swept {g} {r} seed {s}: {len(doc['jobs'])} jobs ({time.time() - t0:.0f} s)", flush=True)
-    if not rows:
-        return 0
-    # The fits are of this part's disc count and time step only.
-    rows = [row for row in rows if int(row.get("discs") or 1024) == args.discs
-            and float(row.get("dt_fraction") or 0.02) == args.dt_fraction]
-    values = sorted({float(row["mu_c"]) for row in rows})
-    geometries = sorted({row["geometry"] for row in rows})
-    readings = sorted({row["reading"] for row in rows})
-    rows = [{**row, "mu_c": float(row["mu_c"]),
-             "mu_star": number(row.get("mu_star")), "mu_star_err": number(row.get("mu_star_err"))}
-            for row in rows]
-    fits = []
-    for g in geometries:
-        for r in readings:
-            xs, ys, es = [], [], []
-            for v in values:
-                mus = [row["mu_star"] for row in rows
-                       if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v
-                       and not math.isnan(row["mu_star"])]
-                if not mus:
-                    continue
-                mean = sum(mus) / len(mus)
-                errs = [row["mu_star_err"] for row in rows
-                        if row["geometry"] == g and row["reading"] == r and row["mu_c"] == v
-                        and row["mu_star_err"] > 0]
-                spread = (math.sqrt(sum((m - mean) ** 2 for m in mus) / (len(mus) - 1)) / math.sqrt(len(mus))
-                          if len(mus) > 1 else 0.0)
-                within = math.sqrt(sum(e * e for e in errs)) / len(errs) if errs else 0.0
-                xs.append(v)
-                ys.append(mean)
-                es.append(max(3 * spread, within))
-            fit = saturating_fit(xs, ys, es) if len(xs) >= 4 else None
-            fits.append({"geometry": g, "reading": r, "points": len(xs),
-                         **(fit or {"A": None, "B": None, "C": None, "chi2_reduced": None})})
-            print(f"fit {g} {r}: {fit}", flush=True)
-    write_rows(os.path.join(args.out, "fits.csv"),
-               [{"discs": args.discs, "dt_fraction": args.dt_fraction, **f} for f in fits])
+    # The seed means and the fit of every series in the table (reproduction_report.py).
+    fit_rows = report.fits(report.seed_means(rows))
+    write_rows(os.path.join(args.out, "fits.csv"), fit_rows)
+    for f in fit_rows:
+        print(f"fit {f['geometry']} {f['reading']} ({f['discs']} discs, dt {f['dt_fraction']:g}, "
+              f"seeds {f['seeds']}): A={f['A']} B={f['B']} C={f['C']}", flush=True)
     print(f"reproduce_paper: {sum(len(v) for v in todo.values())} sheared jobs run now "
           f"({len(rows)} in the table), {len(preps)} preparations, "
           f"{time.time() - t0:.0f} s wall; tables in {args.out}")
