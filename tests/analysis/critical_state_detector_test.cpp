@@ -179,6 +179,24 @@ TEST(CriticalStateDetector, ShortRunsSayWhy) {
   EXPECT_EQ(w3.reason, "no shear records yet");
 }
 
+TEST(CriticalStateDetector, TheLoadingRampIsNeverInTheWindow) {
+  // As the 1024-disc runs stopped by until: critical_state at strain 0.3: q/p rises
+  // from 0.05 to its level 0.4 within 0.03 of strain, then noise of 0.06 (phi 0.8), one
+  // record per 0.004. The ramp is too short for the tests to see, so the earliest passing
+  // window used to start at the first record (q/p = 0.06), 8 ramp records in the mean.
+  SyntheticSeries s{flat_e, flat_p,
+                    [](double x) { return x < 0.03 ? 0.05 + 0.35 * x / 0.03 : 0.4; }, 0.06, 0.8};
+  int reached = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const auto rec = synthetic_records(s, 80, 0.32, 700 + seed);
+    const CriticalStateWindow w = detect_critical_state(rec, 0.32);
+    if (!w.reached) continue;
+    ++reached;
+    EXPECT_GE(w.strain_begin, 0.012) << "seed " << seed << ": the window starts on the ramp";
+  }
+  EXPECT_GE(reached, 5);  // the rule moves the start; it does not refuse short runs
+}
+
 TEST(CriticalStateDetector, WindowStraddlingAPeakIsRejected) {
   // q rises to a peak at 0.5 and falls back symmetrically: the whole run's slope is zero.
   SyntheticSeries s{flat_e, flat_p, [](double x) { return 0.3 + 0.1 * (1 - std::abs(2 * x - 1)); },

@@ -266,10 +266,21 @@ CriticalStateWindow detect_critical_state(std::span<const ObservableRecord> reco
     return std::all_of(tests.begin(), tests.end(), [](const auto& t) { return t.passed; });
   };
 
+  // The loading ramp from the isotropic state is never part of the critical state, even
+  // when it is too short for the tests to see in noisy data (a few records of a 0.3-strain
+  // window): the window starts once q/p has first reached its level in the reference window
+  // (its mean less three times one record's scatter: a flat noisy run loses its first
+  // record to this rule 0.1% of the time).
+  double reference_q = 0;
+  for (std::size_t k = k_ref; k < n; ++k) reference_q += values[2][k];
+  reference_q /= static_cast<double>(n - k_ref);
+  std::size_t k_loaded = 0;
+  while (k_loaded < k_max && values[2][k_loaded] < reference_q - 3 * noise[2].sigma) ++k_loaded;
+
   // Longest first: the first start that passes gives the longest stationary window.
   const std::size_t candidates = static_cast<std::size_t>(std::max(options.max_candidates, 2));
   const std::size_t stride = std::max<std::size_t>(1, (k_max + candidates) / candidates);
-  for (std::size_t k = 0;; k += stride) {
+  for (std::size_t k = k_loaded;; k += stride) {
     if (k > k_max) k = k_max;
     std::vector<StationarityTest> tests = tests_from(k);
     if (all_pass(tests)) {
