@@ -24,3 +24,8 @@ done
 start=$(date +%s)
 /usr/bin/python3 scripts/studies/reproduce_paper.py --url "http://127.0.0.1:$port" "$@"
 echo "reproduce_paper.sh: $(( $(date +%s) - start )) s for the study (daemon log: $data/daemon.log)"
+# Seed means, fits, figures and the tables of docs/reproduction.md; the check recomputes
+# mu*_bulk and the shear rate from the jobs' stored trajectories.
+out=docs/data/reproduction
+for ((k = 1; k <= $#; k++)); do [ "${!k}" = --out ] && { j=$((k + 1)); out=${!j}; }; done
+/usr/bin/python3 scripts/studies/reproduction_report.py --data "$out" --check "$data" --markdown

@@ -102,8 +102,9 @@ def main():
     ap.add_argument("--out", default="docs/data/reproduction")
     ap.add_argument("--until-critical-state", action="store_true",
                     help="end each shear when the detector has its window; --strain is the cap")
-    ap.add_argument("--dt-fraction", type=float, default=0.02,
-                    help="integration.dt_fraction of every job (docs/speed-accuracy.md)")
+    ap.add_argument("--dt-fraction", type=float, default=0.05,
+                    help="integration.dt_fraction of every job (default: the `fast` preset, "
+                         "within 1.4 error bars of 0.005 on this scene: docs/speed-accuracy.md)")
     args = ap.parse_args()
     seeds = [int(s) for s in args.seeds.split(",") if s]
     values = [float(v) for v in args.values.split(",") if v]
