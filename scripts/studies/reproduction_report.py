@@ -193,6 +193,7 @@ def check_trajectories(rows, data_dirs):
             stage = o["stage_index/value"][:]
             sigma = o["stress/value"][:] + o["stress_kinetic/value"][:]
             omega = o["mean_abs_omega/value"][:]
+            q_over_p = o["q_over_p/value"][:] if "q_over_p" in o else None
         window = (stage == stage.max()) & (strain >= begin - 1e-12) & (strain <= end + 1e-12)
         mu_bulk = float(np.mean(-sigma[window, 0, 1] / sigma[window, 1, 1]))
         mu_yx = float(np.mean(-sigma[window, 1, 0] / sigma[window, 1, 1]))
@@ -203,8 +204,24 @@ def check_trajectories(rows, data_dirs):
                     "mu_star_bulk_file": mu_bulk, "mu_star_from_sigma_yx": mu_yx,
                     "mu_star_wall_service": number(row["mu_star"]),
                     "shear_rate_file": rate,
+                    "ramp_end_strain": ramp_end(strain[stage == stage.max()],
+                                                q_over_p[stage == stage.max()])
+                    if q_over_p is not None else math.nan,
                     "omega_over_shear_rate": float(np.mean(omega[window])) / rate})
     return out
+
+
+def ramp_end(strain, q_over_p):
+    """Where the loading ramp ends by the detector's rule (core/analysis/README.md): the
+    first record whose q/p reaches the mean of the last half of the run less 3 times the
+    records' scatter about a line there. A window that starts before it holds the ramp."""
+    import numpy as np
+    ref = strain >= strain[0] + 0.5 * (strain[-1] - strain[0])
+    slope, intercept = np.polyfit(strain[ref], q_over_p[ref], 1)
+    sigma = float(np.std(q_over_p[ref] - (slope * strain[ref] + intercept), ddof=2))
+    level = float(np.mean(q_over_p[ref])) - 3 * sigma
+    reached = np.nonzero(q_over_p >= level)[0]
+    return float(strain[reached[0]]) if reached.size else math.nan
 
 
 def plot(means, fit_rows, curves, out_dir):
@@ -332,13 +349,17 @@ def main():
                  "(run scripts/reproduce_paper.sh first)")
     check_path = os.path.join(args.data, "trajectory_check.csv")
     if args.check:
-        checked = {c["job_id"]: c for c in read_rows(check_path)}
+        starts = {r["job_id"]: float(r["window"].split("-")[0]) for r in table if usable(r)}
+        checked = {c["job_id"]: c for c in read_rows(check_path) if c["job_id"] in starts}
         checked.update({c["job_id"]: c for c in check_trajectories(table, args.check)})
         write_rows(check_path, list(checked.values()))
         worst = max(abs(number(c["mu_star_bulk_file"]) - number(c["mu_star_bulk_service"]))
                     for c in checked.values())
         walls = [abs(number(c["mu_star_wall_service"]) - number(c["mu_star_bulk_file"]))
                  for c in checked.values() if c["geometry"] == "walls"]
+        on_ramp = [c["job_id"] for c in checked.values()
+                   if number(c.get("ramp_end_strain")) > starts[c["job_id"]] + 1e-9]
+        print(f"windows that start on the loading ramp: {len(on_ramp)} {' '.join(on_ramp)}")
         print(f"checked {len(checked)} jobs against their trajectories: largest "
               f"|mu*_bulk(file) - mu*_bulk(service)| = {worst:.2e}"
               + (f"; walls: largest |mu*(wall) - mu*_bulk(file)| = {max(walls):.4f}" if walls else ""))

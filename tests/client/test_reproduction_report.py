@@ -1,7 +1,8 @@
 """The numbers docs/reproduction.md quotes from scripts/studies/reproduction_report.py: the
 fit of mu*(mu_c) recovers a known curve and its error bars match the scatter of refits of
 noisy copies; the seed mean's error bar follows its rule; --check reads mu* from
-sigma_xy (sum f_x l_y), not sigma_yx, and the shear rate from the stored strain."""
+sigma_xy (sum f_x l_y), not sigma_yx, the shear rate from the stored strain, and where
+the loading ramp ends."""
 
 from __future__ import annotations
 
@@ -72,7 +73,8 @@ def test_check_reads_sigma_xy_and_the_stored_shear_rate(tmp_path):
         o = f.create_group("observables")
         for name, value in [("strain", strain), ("stage_index", np.ones(records)),
                             ("stress", sigma), ("stress_kinetic", np.zeros((records, 2, 2))),
-                            ("mean_abs_omega", np.full(records, 0.001))]:
+                            ("mean_abs_omega", np.full(records, 0.001)),
+                            ("q_over_p", np.where(np.arange(records) < 5, 0.05, 0.30))]:
             o.create_dataset(f"{name}/value", data=value)
             o.create_dataset(f"{name}/time", data=time)
     row = {"job_id": "j1", "state": "succeeded", "reached": "True", "geometry": "walls",
@@ -84,3 +86,4 @@ def test_check_reads_sigma_xy_and_the_stored_shear_rate(tmp_path):
     assert checked["shear_rate_file"] == pytest.approx(0.002)
     assert checked["omega_over_shear_rate"] == pytest.approx(0.5)
     assert checked["records"] == int(((strain >= 0.05) & (strain <= 0.2)).sum())
+    assert checked["ramp_end_strain"] == pytest.approx(strain[5])  # the loading ramp's end
