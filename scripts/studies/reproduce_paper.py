@@ -163,7 +163,11 @@ def main():
                    "job_id": entry["job_id"], "state": job.status()["state"],
                    "reached": analysis["critical_state"]["reached"],
                    "window": f"{analysis['critical_state']['strain_begin']}-{analysis['critical_state']['strain_end']}",
-                   "profile_slope": analysis["velocity_profile"].get("slope"),
+                   # Walls: the translation between frames (the paper's meanNetTrans);
+                   # Lees-Edwards: the velocity profile (core/analysis/README.md).
+                   "profile_slope": report.profile(analysis, g).get("slope"),
+                   "profile_residual": report.profile(analysis, g).get("residual"),
+                   "profile_homogeneous": report.profile(analysis, g).get("homogeneous"),
                    "z_before_shear": prepared[(g, s)].get("coordination"),
                    "z_before_shear_no_rattlers": prepared[(g, s)].get("coordination_no_rattlers"),
                    "alpha_normal": analysis["distributions"]["normal_force"]["alpha"],

@@ -171,10 +171,19 @@ def fits(means):
     return out
 
 
+def profile(summary, geometry):
+    """The profile the analysis judges homogeneity on (walls: the translation between
+    frames; Lees-Edwards: the velocity profile), from a job's summary."""
+    if geometry == "walls" and summary.get("translation_profile"):
+        return summary["translation_profile"]
+    return summary.get("velocity_profile") or {}
+
+
 def check_trajectories(rows, data_dirs):
     """Recompute the window means from each stored trajectory (see the module doc)."""
     import h5py  # Debian's python3-h5py, only where --check is asked for
     import numpy as np
+    import json
     found = {}
     for d in data_dirs:
         jobs = os.path.join(d, "jobs")
@@ -198,6 +207,9 @@ def check_trajectories(rows, data_dirs):
         mu_bulk = float(np.mean(-sigma[window, 0, 1] / sigma[window, 1, 1]))
         mu_yx = float(np.mean(-sigma[window, 1, 0] / sigma[window, 1, 1]))
         rate = float(np.polyfit(time[window], strain[window], 1)[0])
+        status = os.path.join(os.path.dirname(path), "status.json")
+        with open(status) as f:
+            shape = profile(json.load(f).get("summary") or {}, row["geometry"])
         out.append({"job_id": row["job_id"], "geometry": row["geometry"], "seed": row["seed"],
                     "mu_c": row["mu_c"], "records": int(window.sum()),
                     "mu_star_bulk_service": number(row["mu_star_bulk"]),
@@ -207,7 +219,9 @@ def check_trajectories(rows, data_dirs):
                     "ramp_end_strain": ramp_end(strain[stage == stage.max()],
                                                 q_over_p[stage == stage.max()])
                     if q_over_p is not None else math.nan,
-                    "omega_over_shear_rate": float(np.mean(omega[window])) / rate})
+                    "omega_over_shear_rate": float(np.mean(omega[window])) / rate,
+                    "profile_slope": shape.get("slope"), "profile_residual": shape.get("residual"),
+                    "profile_homogeneous": shape.get("homogeneous")})
     return out
 
 
@@ -307,8 +321,8 @@ def markdown(means, fit_rows):
         discs, dt, geometry, reading = key
         lines += [f"**{geometry}, reading `{reading}`, {discs} discs, dt_fraction {dt:g}**", "",
                   "| μ_c | seeds | μ* | μ*_bulk | q/p | blocked | ⟨\\|ω\\|⟩/γ̇ | z | z no rattlers "
-                  "| a | ν | ν grains | α | β | hardness |",
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+                  "| a | ν | ν grains | α | β | hardness | profile slope (homogeneous) |",
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for mu_c, e in sorted(by_value.items()):
             lines.append(
                 f"| {mu_c:g} | {' '.join(map(str, e['seeds']))} | {cell(e['mu_star'])} | "
@@ -317,7 +331,10 @@ def markdown(means, fit_rows):
                 f"{cell(e['coordination'], 2)} | {cell(e['coordination_no_rattlers'], 2)} | "
                 f"{cell(e['anisotropy'])} | {cell(e['solid_fraction'])} | "
                 f"{cell(e['solid_fraction_bulk'])} | {cell(e['alpha_normal'], 2)} | "
-                f"{cell(e['beta_normal'], 2)} | {cell(e['transient_hardness'], 0)} |")
+                f"{cell(e['beta_normal'], 2)} | {cell(e['transient_hardness'], 0)} | "
+                f"{cell(e.get('profile_slope', (math.nan, 0, 0)), 2)}"
+                + (f" ({e['homogeneous'][0]} of {e['homogeneous'][1]})" if "homogeneous" in e else "")
+                + " |")
         lines.append("")
     lines += ["| series | points | seeds | A | B | C | χ²_red | converged |",
               "|---|---|---|---|---|---|---|---|"]
@@ -364,13 +381,19 @@ def main():
               f"|mu*_bulk(file) - mu*_bulk(service)| = {worst:.2e}"
               + (f"; walls: largest |mu*(wall) - mu*_bulk(file)| = {max(walls):.4f}" if walls else ""))
     means = seed_means(table)
-    rates = {c["job_id"]: number(c["omega_over_shear_rate"]) for c in read_rows(check_path)}
+    # What only the stored files give: the shear rate (so <|omega|>/gamma_dot) and the profile.
+    checks = {c["job_id"]: c for c in read_rows(check_path)}
     for key, by_value in means.items():
         for mu_c, entry in by_value.items():
-            ratios = [rates[r["job_id"]] for r in table if usable(r) and series_key(r) == key
-                      and float(r["mu_c"]) == mu_c and r["job_id"] in rates]
-            if ratios:
-                entry["omega_over_shear_rate"] = mean_over_seeds(ratios, [math.nan] * len(ratios))
+            runs = [checks[r["job_id"]] for r in table if usable(r) and series_key(r) == key
+                    and float(r["mu_c"]) == mu_c and r["job_id"] in checks]
+            for q in ("omega_over_shear_rate", "profile_slope"):
+                values = [number(c.get(q)) for c in runs]
+                if values:
+                    entry[q] = mean_over_seeds(values, [math.nan] * len(values))
+            if runs:
+                entry["homogeneous"] = (sum(str(c.get("profile_homogeneous")) == "True"
+                                            for c in runs), len(runs))
     fit_rows = fits(means)
     write_rows(os.path.join(args.data, "fits.csv"), fit_rows)
     for f in fit_rows:

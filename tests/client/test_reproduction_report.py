@@ -6,6 +6,7 @@ the loading ramp ends."""
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import random
@@ -77,6 +78,10 @@ def test_check_reads_sigma_xy_and_the_stored_shear_rate(tmp_path):
                             ("q_over_p", np.where(np.arange(records) < 5, 0.05, 0.30))]:
             o.create_dataset(f"{name}/value", data=value)
             o.create_dataset(f"{name}/time", data=time)
+    # Walls: the profile judged is the translation between frames, not the velocity profile.
+    (job / "status.json").write_text(json.dumps({"summary": {
+        "velocity_profile": {"slope": None, "homogeneous": False},
+        "translation_profile": {"slope": 0.84, "residual": 0.15, "homogeneous": False}}}))
     row = {"job_id": "j1", "state": "succeeded", "reached": "True", "geometry": "walls",
            "seed": "1", "mu_c": "0.5", "window": "0.05-0.2", "mu_star_bulk": "0.3",
            "mu_star": "0.31"}
@@ -87,3 +92,4 @@ def test_check_reads_sigma_xy_and_the_stored_shear_rate(tmp_path):
     assert checked["omega_over_shear_rate"] == pytest.approx(0.5)
     assert checked["records"] == int(((strain >= 0.05) & (strain <= 0.2)).sum())
     assert checked["ramp_end_strain"] == pytest.approx(strain[5])  # the loading ramp's end
+    assert (checked["profile_slope"], checked["profile_homogeneous"]) == (0.84, False)
