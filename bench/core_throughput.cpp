@@ -1,9 +1,12 @@
 // Particle-steps per second of the shear stage of a scene (default: the standard benchmark
 // scene, the LAMMPS-equivalent api/examples/lees_edwards_benchmark.json), for the full
-// contact model and for the frictionless one, optionally on a k x k replica of the packing.
-// Prints the median of --repeat runs. scripts/bench_vs_lammps.sh runs LAMMPS beside it.
+// contact model, for Hertz + tangential (LAMMPS gran/hertz/history) and for the frictionless
+// one, optionally on a k x k replica of the packing. Prints the median of --repeat runs, in
+// wall time and in CPU time of the process (steadier on a shared machine).
+// scripts/bench_vs_lammps.sh runs LAMMPS beside it.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -30,7 +33,8 @@ Options parse(int argc, char** argv) {
   Options o;
   for (bench::FlagReader f(argc, argv,
                            "usage: core_throughput [--scene FILE] [--steps N] [--repeat R] "
-                           "[--replicate K] [--threads T] [--model full|frictionless]");
+                           "[--replicate K] [--threads T] "
+                           "[--model full|hertz_tangential|frictionless]");
        f.next();) {
     if (f.is("--scene"))
       o.scene = f.text();
@@ -44,8 +48,9 @@ Options parse(int argc, char** argv) {
       o.threads = f.small_count();
     else if (f.is("--model")) {
       o.models = {f.text()};
-      if (o.models[0] != "full" && o.models[0] != "frictionless")
-        f.fail("--model is full or frictionless, not '" + o.models[0] + "'");
+      if (o.models[0] != "full" && o.models[0] != "hertz_tangential" &&
+          o.models[0] != "frictionless")
+        f.fail("--model is full, hertz_tangential or frictionless, not '" + o.models[0] + "'");
     } else {
       f.unknown();
     }
@@ -101,19 +106,21 @@ int main(int argc, char** argv) {
     run.protocol = {shear_stage};
     run.output = {};
     run.output.observables_every = Interval{IntervalUnit::steps, 1e12};
-    if (model == "frictionless") {
-      run.contact.tangential.reset();
+    if (model != "full") {
       run.contact.rolling.reset();
       run.contact.rotation_threshold.reset();
     }
-    std::vector<double> seconds;
+    if (model == "frictionless") run.contact.tangential.reset();
+    std::vector<double> seconds, cpu_seconds;
     for (int r = 0; r < opt.repeat; ++r) {
       Simulation sim(run, packing, true, engine);
       RunObserver none;
       const auto a = std::chrono::steady_clock::now();
+      const std::clock_t cpu_a = std::clock();
       const RunResult res = sim.run(none, cancel);
       seconds.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      cpu_seconds.push_back(double(std::clock() - cpu_a) / CLOCKS_PER_SEC);
       if (res.status != RunStatus::succeeded) {
         std::fprintf(stderr, "%s run failed: %s\n", model.c_str(),
                      res.failure ? res.failure->message.c_str() : "");
@@ -121,11 +128,13 @@ int main(int argc, char** argv) {
       }
     }
     const double median = bench::median(seconds);
-    const double rate = double(packing.discs.size()) * double(opt.steps) / median;
+    const double cpu = bench::median(cpu_seconds);
+    const double work = double(packing.discs.size()) * double(opt.steps);
     std::printf(
-        "shearcell %-12s N=%zu steps=%lld threads=%d: median %.3f s of %d, %.3e particle-steps/s\n",
+        "shearcell %-16s N=%zu steps=%lld threads=%d: median %.3f s of %d (cpu %.3f s, %.3e "
+        "per cpu-s), %.3e particle-steps/s\n",
         model.c_str(), packing.discs.size(), static_cast<long long>(opt.steps), opt.threads, median,
-        opt.repeat, rate);
+        opt.repeat, cpu, work / cpu, work / median);
   }
   return 0;
 }
