@@ -26,7 +26,15 @@ struct CellGeometry {
         dvx += shear_velocity;
       }
     }
-    dx -= lx * std::nearbyint(dx / lx);
+    dx -= lx * round_to_nearest_even(dx / lx);
+  }
+
+  /// std::nearbyint in the default rounding mode, to the bit, for |q| < 2^51, without the
+  /// library call it costs where SSE4.1 is not assumed (2% of a full-model step): adding and
+  /// subtracting 1.5 * 2^52 leaves q rounded to an integer, ties to even.
+  static double round_to_nearest_even(double q) {
+    constexpr double shift = 6755399441055744.0;  // 1.5 * 2^52
+    return (q + shift) - shift;
   }
 };
 

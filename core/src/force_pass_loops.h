@@ -27,21 +27,61 @@ struct PairOutcome {
   bool sliding = false;
 };
 
+/// The arrays a pass reads, as raw pointers held by value: through the vectors of
+/// DiscState, every store to a force would make the compiler reload every array's address.
+struct DiscInputs {
+  const double *x, *y, *vx, *vy, *omega, *radius, *inv_mass;
+  explicit DiscInputs(const DiscState& d)
+      : x(d.x.data()),
+        y(d.y.data()),
+        vx(d.vx.data()),
+        vy(d.vy.data()),
+        omega(d.omega.data()),
+        radius(d.radius.data()),
+        inv_mass(d.inv_mass.data()) {}
+};
+
+/// The pair list and its springs, as raw pointers (see DiscInputs).
+struct PairArrays {
+  const std::int32_t *first, *second;
+  double *xi_t, *xi_r;
+  std::uint8_t *sliding, *rolling_sliding;
+  explicit PairArrays(NeighborList& list)
+      : first(list.first_.data()),
+        second(list.second_.data()),
+        xi_t(list.springs.xi_t.data()),
+        xi_r(list.springs.xi_r.data()),
+        sliding(list.springs.sliding.data()),
+        rolling_sliding(list.springs.rolling_sliding.data()) {}
+};
+
 template <class Normal, class Tangential, class Rolling>
 struct PairKernel {
   const Normal normal;
-  const LawParameters& params;
-  const DiscState& d;
-  NeighborList& list;
-  const CellGeometry& geom;
-  double dt;
+  const laws::Tangential tangential;  // copies: a law behind a reference is reloaded per pair
+  const laws::Rolling rolling;
+  const DiscInputs d;
+  const PairArrays pairs;
+  const CellGeometry geom;
+  const double dt;
+
+  PairKernel(const LawParameters& params, const DiscState& discs, NeighborList& list,
+             const CellGeometry& g, double step)
+      : normal(Normal::from(params.normal)),
+        tangential(params.tangential),
+        rolling(params.rolling),
+        d(discs),
+        pairs(list),
+        geom(g),
+        dt(step) {}
 
   /// Evaluates pair k and advances its springs (ends them when the discs separate).
-  PairOutcome operator()(std::size_t k) const {
+  /// Forced inline: called out of line, the outcome goes through memory for every pair
+  /// (half of a full-model step was the call).
+  [[gnu::always_inline]] PairOutcome operator()(std::size_t k) const {
     PairOutcome out;
-    auto& springs = list.springs;
-    const auto i = static_cast<std::size_t>(list.first_[k]);
-    const auto j = static_cast<std::size_t>(list.second_[k]);
+    const auto i = static_cast<std::size_t>(pairs.first[k]);
+    const auto j = static_cast<std::size_t>(pairs.second[k]);
     double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j], dvx = d.vx[i] - d.vx[j];
     geom.nearest_image(dx, dy, dvx);
     const double r_sum = d.radius[i] + d.radius[j];
@@ -50,14 +90,14 @@ struct PairKernel {
       // A spring that ends with the contact takes its energy with it.
       const double r_ij = d.radius[i] * d.radius[j] / r_sum;
       if constexpr (Tangential::enabled) {
-        out.dissipated += params.tangential.energy(springs.xi_t[k], r_ij);
-        springs.xi_t[k] = 0;
-        springs.sliding[k] = 0;
+        out.dissipated += tangential.energy(pairs.xi_t[k], r_ij);
+        pairs.xi_t[k] = 0;
+        pairs.sliding[k] = 0;
       }
       if constexpr (Rolling::enabled) {
-        out.dissipated += params.rolling.energy(springs.xi_r[k], r_ij);
-        springs.xi_r[k] = 0;
-        springs.rolling_sliding[k] = 0;
+        out.dissipated += rolling.energy(pairs.xi_r[k], r_ij);
+        pairs.xi_r[k] = 0;
+        pairs.rolling_sliding[k] = 0;
       }
       return out;
     }
@@ -78,8 +118,8 @@ struct PairKernel {
     if constexpr (Tangential::enabled) {
       bool slid = false;
       double lost = 0;
-      out.f_t = params.tangential.force(springs.xi_t[k], v_t, r_ij, m_ij, out.f_n, dt, slid, lost);
-      springs.sliding[k] = slid;
+      out.f_t = tangential.force(pairs.xi_t[k], v_t, r_ij, m_ij, out.f_n, dt, slid, lost);
+      pairs.sliding[k] = slid;
       out.sliding = slid;
       out.dissipated += lost;
     }
@@ -87,9 +127,8 @@ struct PairKernel {
       bool rolled = false;
       double lost = 0;
       const double v_r = r_ij * (d.omega[i] - d.omega[j]);
-      const double f_r =
-          params.rolling.force(springs.xi_r[k], v_r, r_ij, m_ij, out.f_n, dt, rolled, lost);
-      springs.rolling_sliding[k] = rolled;
+      const double f_r = rolling.force(pairs.xi_r[k], v_r, r_ij, m_ij, out.f_n, dt, rolled, lost);
+      pairs.rolling_sliding[k] = rolled;
       out.dissipated += lost;
       out.tau_roll = r_ij * f_r;  // tau_i = R_ij (n x f_r)_z, tau_j = -tau_i
     }
@@ -138,39 +177,49 @@ inline void reset_forces(DiscState& d, const LawParameters& params) {
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
 void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                  const LawParameters& params, double dt, PassTally& tally) {
-  const PairKernel<Normal, Tangential, Rolling> kernel{
-      Normal::from(params.normal), params, d, list, geom, dt};
+  const PairKernel<Normal, Tangential, Rolling> kernel(params, d, list, geom, dt);
   const std::size_t n = d.size();
   reset_forces(d, params);
   tally.clear();  // every sum starts afresh; the per-contact buffers keep their capacity
   if constexpr (Mode == PassMode::record) tally.contacts_of.assign(n, 0);
+  // Sums in locals and raw pointers, written back once: the same additions in the same
+  // order as into the tally and the vectors, without a reload per pair.
+  double* const fx = d.fx.data();
+  double* const fy = d.fy.data();
+  double* const torque = d.torque.data();
+  const laws::ThresholdSums sums = params.threshold.sums(d);
+  const std::int32_t* const first = list.first_.data();
+  const std::int32_t* const second = list.second_.data();
+  const std::size_t pairs = list.size();
+  double dissipated = 0, max_ratio = 0;
+  std::int32_t worst_i = -1, worst_j = -1;
   VirialSum virial;
-  std::int32_t current_first = list.size() ? list.first_[0] : 0;
-  for (std::size_t k = 0; k < list.size(); ++k) {
+  std::int32_t current_first = pairs ? first[0] : 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
     const PairOutcome o = kernel(k);
-    tally.dissipated += o.dissipated;
+    dissipated += o.dissipated;
     if (!o.touching) continue;
-    const auto i = static_cast<std::size_t>(list.first_[k]);
-    const auto j = static_cast<std::size_t>(list.second_[k]);
-    d.fx[i] += o.fx;
-    d.fy[i] += o.fy;
-    d.fx[j] -= o.fx;
-    d.fy[j] -= o.fy;
-    params.threshold.add_sums(d, i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
-    params.threshold.add_sums(d, j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+    const auto i = static_cast<std::size_t>(first[k]);
+    const auto j = static_cast<std::size_t>(second[k]);
+    fx[i] += o.fx;
+    fy[i] += o.fy;
+    fx[j] -= o.fx;
+    fy[j] -= o.fy;
+    sums.add(i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+    sums.add(j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
     if constexpr (Tangential::enabled || Rolling::enabled) {
-      d.torque[i] += o.torque_i;
-      d.torque[j] += o.torque_j;
+      torque[i] += o.torque_i;
+      torque[j] += o.torque_j;
     }
-    if (o.overlap_ratio > tally.max_overlap_ratio) {
-      tally.max_overlap_ratio = o.overlap_ratio;
-      tally.worst_i = static_cast<std::int32_t>(i);
-      tally.worst_j = static_cast<std::int32_t>(j);
+    if (o.overlap_ratio > max_ratio) {
+      max_ratio = o.overlap_ratio;
+      worst_i = static_cast<std::int32_t>(i);
+      worst_j = static_cast<std::int32_t>(j);
     }
     if constexpr (Mode != PassMode::forces) {
-      if (list.first_[k] != current_first) {
+      if (first[k] != current_first) {
         virial.close_part();
-        current_first = list.first_[k];
+        current_first = first[k];
       }
       virial.add(o);
     }
@@ -195,6 +244,10 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   }
   virial.close_part();
   std::copy(&virial.total[0][0], &virial.total[0][0] + 4, &tally.virial[0][0]);
+  tally.dissipated = dissipated;
+  tally.max_overlap_ratio = max_ratio;
+  tally.worst_i = worst_i;
+  tally.worst_j = worst_j;
 }
 
 /// The same pass on a team: pairs are evaluated in slices, then each disc gathers its pairs
@@ -202,8 +255,7 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
 void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                    const LawParameters& params, double dt, PassTally& tally, WorkerTeam& team) {
-  const PairKernel<Normal, Tangential, Rolling> kernel{
-      Normal::from(params.normal), params, d, list, geom, dt};
+  const PairKernel<Normal, Tangential, Rolling> kernel(params, d, list, geom, dt);
   const std::size_t pairs = list.size(), n = d.size();
   tally.clear();
   auto& outcome = tally.pair_outcomes;
@@ -234,6 +286,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   if (params.threshold.rolling_apart) d.rolling_torque.resize(n);
   auto& part = tally.disc_virial;
   if constexpr (Mode != PassMode::forces) part.resize(4 * n);  // every entry is written below
+  const laws::ThresholdSums sums = params.threshold.sums(d);
   team.run([&](int t) {
     const auto [begin, end] = slice(n, t, parts);
     for (std::size_t i = begin; i < end; ++i) {
@@ -246,7 +299,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
         const PassTally::PairForces& o = outcome[k];
         if (!o.touching) continue;
         const bool first = static_cast<std::size_t>(list.first_[k]) == i;
-        params.threshold.add_sums(d, i, first ? 1.0 : -1.0, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+        sums.add(i, first ? 1.0 : -1.0, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
         if (first) {
           fx += o.fx;
           fy += o.fy;

@@ -11,14 +11,6 @@ double cell_volume(const CellState& cell, BoundaryType boundary) {
                                          : cell.lx * cell.ly;
 }
 
-double streaming_velocity(const CellState& cell, BoundaryType boundary, double y) {
-  if (boundary == BoundaryType::walls) {
-    const double gap = cell.top_y - cell.bottom_y;
-    return gap > 0 ? cell.top_vx * (y - cell.bottom_y) / gap : 0.0;
-  }
-  return cell.shear_rate * (y - 0.5 * cell.ly);
-}
-
 namespace {
 
 /// Area of the disc (centre height yc, radius r) below the line y = c.

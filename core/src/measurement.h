@@ -22,7 +22,14 @@ struct MeasureContext {
 double cell_volume(const CellState& cell, BoundaryType boundary);
 
 /// x velocity of the mean streaming profile at height y (subtracted for kinetic terms).
-double streaming_velocity(const CellState& cell, BoundaryType boundary, double y);
+/// Inline: the per-step energy and stress sums call it for every disc.
+inline double streaming_velocity(const CellState& cell, BoundaryType boundary, double y) {
+  if (boundary == BoundaryType::walls) {
+    const double gap = cell.top_y - cell.bottom_y;
+    return gap > 0 ? cell.top_vx * (y - cell.bottom_y) / gap : 0.0;
+  }
+  return cell.shear_rate * (y - 0.5 * cell.ly);
+}
 
 ObservableRecord measure_observables(const DiscState& discs, const CellState& cell,
                                      const PassTally& tally, const MeasureContext& context);

@@ -72,10 +72,6 @@ double World::solid_fraction() const {
   return free_area / cell_volume(cell, boundary);
 }
 
-double World::streaming_vx(double y) const {
-  return streaming_velocity(cell, boundary, y);
-}
-
 double World::rotational_energy() const {
   double e = 0;
   for (std::size_t i = 0; i < free_count; ++i) e += 0.5 * d.inertia[i] * d.omega[i] * d.omega[i];

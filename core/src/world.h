@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cell_geometry.h"
+#include "measurement.h"
 #include "neighbor_list.h"
 #include "shearcell/disc_state.h"
 #include "shearcell/scene.h"
@@ -57,8 +58,9 @@ struct World {
 
   // readings of the state
   double solid_fraction() const;
-  double streaming_vx(double y) const;  ///< the profile's x velocity at height y
-  double rotational_energy() const;     ///< of the free discs
+  /// the profile's x velocity at height y
+  double streaming_vx(double y) const { return streaming_velocity(cell, boundary, y); }
+  double rotational_energy() const;  ///< of the free discs
   /// Kinetic energy per free disc, about the streaming profile, spin included.
   double kinetic_energy_per_disc() const;
   /// The pressure the boundary holds: the top wall's load / L_x, or (s_xx + s_yy) / 2.

@@ -30,8 +30,8 @@ struct LudingSpring {
   /// that of the current positions: a force from the spring of the previous step lags one
   /// step behind them, which pumps energy into an undamped spring at the rate omega^2 dt / 2
   /// (10% per half period at dt = 0.02 of it) and kept stiff-spring packings from settling.
-  double force(double& xi, double v, double r_ij, double m_ij, double f_n, double dt, bool& sliding,
-               double& dissipated) const {
+  [[gnu::always_inline]] double force(double& xi, double v, double r_ij, double m_ij, double f_n,
+                                      double dt, bool& sliding, double& dissipated) const {
     const double kr = k * r_ij;
     const double damping = gamma * m_ij * v;
     const double loaded = xi + v * dt;

@@ -6,7 +6,8 @@
 //   torque    sliding_only:     T_i without the rolling torques
 //   lever     R_ij:             mu_c sum_c R_ij |f_n| in place of mu_c R_i S_i
 //   reset     omega_only / torque_only: zero only one of the two.
-// The force pass sums what the reading needs (add_sums); apply() then blocks the discs.
+// The force pass sums what the reading needs (ThresholdSums::add); apply() then blocks
+// the discs.
 #pragma once
 
 #include <algorithm>
@@ -19,6 +20,29 @@
 #include "shearcell/scene.h"
 
 namespace shearcell::laws {
+
+/// The per-disc sums of the threshold a force pass adds to, as raw pointers (null where
+/// the reading does not need the sum) and the reading's flags by value: through the
+/// vectors and the policy, each store would make the compiler reload them.
+struct ThresholdSums {
+  double* normal_sum;
+  double* normal_vector_x;  ///< null unless magnitude_of_sum
+  double* normal_vector_y;
+  double* rolling_torque;  ///< null unless sliding_only (with rolling)
+  bool lever_r_ij;
+
+  /// The sums of one contact on `disc`: sign +1 for i, -1 for j (the opposite force).
+  void add(std::size_t disc, double sign, double f_n, double nx, double ny, double r_ij,
+           double tau_roll) const {
+    const double weighted = lever_r_ij ? r_ij * f_n : f_n;
+    normal_sum[disc] += weighted;
+    if (normal_vector_x) {
+      normal_vector_x[disc] += sign * weighted * nx;
+      normal_vector_y[disc] += sign * weighted * ny;
+    }
+    if (rolling_torque) rolling_torque[disc] += sign * tau_roll;
+  }
+};
 
 struct ThresholdPolicy {
   static constexpr const char* name = "threshold";
@@ -63,26 +87,24 @@ struct ThresholdPolicy {
     if (rolling_apart) d.rolling_torque.assign(d.size(), 0.0);
   }
 
-  /// The sums of one contact on `disc`: sign +1 for i, -1 for j (the opposite force).
-  void add_sums(DiscState& d, std::size_t disc, double sign, double f_n, double nx, double ny,
-                double r_ij, double tau_roll) const {
-    const double weighted = lever_r_ij ? r_ij * f_n : f_n;
-    d.normal_sum[disc] += weighted;
-    if (normal_vector) {
-      d.normal_vector_x[disc] += sign * weighted * nx;
-      d.normal_vector_y[disc] += sign * weighted * ny;
-    }
-    if (rolling_apart) d.rolling_torque[disc] += sign * tau_roll;
-  }
+  /// Where a pass adds the sums of its contacts (raw pointers: see ThresholdSums).
+  ThresholdSums sums(DiscState& d) const;
 
   /// Blocks the free discs [0, free_count) whose torque the threshold holds.
+  /// Keeps the torque before the threshold in contact_torque (copied in the same loop).
   void apply(DiscState& d, std::size_t free_count) const {
-    d.contact_torque = d.torque;
-    if (!enabled) return;
+    d.contact_torque.resize(d.size());
+    if (!enabled) {
+      std::copy(d.torque.begin(), d.torque.end(), d.contact_torque.begin());
+      return;
+    }
+    std::copy(d.torque.begin() + static_cast<std::ptrdiff_t>(free_count), d.torque.end(),
+              d.contact_torque.begin() + static_cast<std::ptrdiff_t>(free_count));
     const double mu_c = reading.mu_c;
     const bool zero_torque = reading.reset != ThresholdReset::omega_only;
     const bool zero_omega = reading.reset != ThresholdReset::torque_only;
     for (std::size_t i = 0; i < free_count; ++i) {
+      d.contact_torque[i] = d.torque[i];
       const double torque = rolling_apart ? d.torque[i] - d.rolling_torque[i] : d.torque[i];
       const double sum =
           normal_vector ? std::hypot(d.normal_vector_x[i], d.normal_vector_y[i]) : d.normal_sum[i];
@@ -96,5 +118,11 @@ struct ThresholdPolicy {
     }
   }
 };
+
+inline ThresholdSums ThresholdPolicy::sums(DiscState& d) const {
+  return {d.normal_sum.data(), normal_vector ? d.normal_vector_x.data() : nullptr,
+          normal_vector ? d.normal_vector_y.data() : nullptr,
+          rolling_apart ? d.rolling_torque.data() : nullptr, lever_r_ij};
+}
 
 }  // namespace shearcell::laws
