@@ -26,7 +26,12 @@ struct CellGeometry {
         dvx += shear_velocity;
       }
     }
-    dx -= lx * round_to_nearest_even(dx / lx);
+    // Most pairs need no x image: skip the division. dx + 0.0 is what subtracting lx * (+-0)
+    // gives, to the bit (-0 becomes +0), so both branches agree with the division's result.
+    if (std::abs(dx) < 0.5 * lx)
+      dx += 0.0;
+    else
+      dx -= lx * round_to_nearest_even(dx / lx);
   }
 
   /// std::nearbyint in the default rounding mode, to the bit, for |q| < 2^51, without the

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <type_traits>
 
 #include "force_pass.h"
@@ -22,6 +24,7 @@ struct PairOutcome {
   double dx = 0, dy = 0;  ///< r_i - r_j, image-corrected
   double nx = 0, ny = 0;
   double r_ij = 0;
+  double overlap = 0;        ///< h
   double overlap_ratio = 0;  ///< h / R_ij
   double dissipated = 0;     ///< energy the contact took out of the motion over dt
   bool sliding = false;
@@ -75,6 +78,17 @@ struct PairKernel {
         geom(g),
         dt(step) {}
 
+  /// True when pair k's springs hold exactly +0 and no slip: ending them would add +0 to
+  /// the dissipation and write what is there, so the pass may skip it (same bits).
+  bool springs_at_rest(std::size_t k) const {
+    bool rest = true;
+    if constexpr (Tangential::enabled)
+      rest = std::bit_cast<std::uint64_t>(pairs.xi_t[k]) == 0 && !pairs.sliding[k];
+    if constexpr (Rolling::enabled)
+      rest = rest && std::bit_cast<std::uint64_t>(pairs.xi_r[k]) == 0 && !pairs.rolling_sliding[k];
+    return rest;
+  }
+
   /// Evaluates pair k and advances its springs (ends them when the discs separate).
   /// Forced inline: called out of line, the outcome goes through memory for every pair
   /// (half of a full-model step was the call).
@@ -87,6 +101,7 @@ struct PairKernel {
     const double r_sum = d.radius[i] + d.radius[j];
     const double dist2 = dx * dx + dy * dy;
     if (dist2 >= r_sum * r_sum) {
+      if (springs_at_rest(k)) return out;  // nothing to end (most listed pairs)
       // A spring that ends with the contact takes its energy with it.
       const double r_ij = d.radius[i] * d.radius[j] / r_sum;
       if constexpr (Tangential::enabled) {
@@ -112,6 +127,7 @@ struct PairKernel {
     const double v_n = dvx * nx + dvy * ny;
     const double v_t = dvx * tx + dvy * ty - (a_i * d.omega[i] + a_j * d.omega[j]);
     out.touching = true;
+    out.overlap = h;
     out.f_n = laws::normal_force(normal, h, r_ij, m_ij, v_n);
     out.overlap_ratio = h / r_ij;
     out.dissipated = laws::normal_dissipation(normal, out.f_n, h, r_ij, m_ij, v_n, dt);
@@ -146,6 +162,12 @@ struct PairKernel {
     return out;
   }
 };
+
+/// False only when h / R_ij cannot exceed `ratio`: a test without the division, with a
+/// margin far above its rounding, so the exact comparison after it sees every candidate.
+inline bool may_exceed(const PairOutcome& o, double ratio) {
+  return o.overlap > ratio * o.r_ij * (1 - 1e-9);
+}
 
 /// The virial is summed per first disc of the pairs, then over discs in order: the serial
 /// and the threaded pass use this one order, so they agree to the bit.
@@ -211,7 +233,7 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
       torque[i] += o.torque_i;
       torque[j] += o.torque_j;
     }
-    if (o.overlap_ratio > max_ratio) {
+    if (may_exceed(o, max_ratio) && o.overlap_ratio > max_ratio) {
       max_ratio = o.overlap_ratio;
       worst_i = static_cast<std::int32_t>(i);
       worst_j = static_cast<std::int32_t>(j);
@@ -273,7 +295,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
       lost += o.dissipated;
       outcome[k] = {o.touching, o.fx, o.fy, o.torque_i, o.torque_j, o.f_n,
                     o.dx,       o.dy, o.nx, o.ny,       o.r_ij,     o.tau_roll};
-      if (o.touching && o.overlap_ratio > r) {
+      if (o.touching && may_exceed(o, r) && o.overlap_ratio > r) {
         r = o.overlap_ratio;
         worst[static_cast<std::size_t>(t)] = k;
       }
