@@ -1,39 +1,104 @@
 #!/usr/bin/env bash
-# Side-by-side throughput of shearcell and LAMMPS on the standard benchmark scene
-# (shared anchors: in.shear2d; ours: api/examples/lees_edwards_benchmark.json), in one
-# session, medians of REPEAT runs. Usage: scripts/bench_vs_lammps.sh [REPEAT] [STEPS]
-# Needs the Debian package lammps (WITH_LAMMPS=1 ./scripts/install-deps.sh).
+# The rows of the performance table (issue 13, docs/performance.md), shearcell beside LAMMPS
+# where LAMMPS has the model, on the standard benchmark scene (shared anchors: in.shear2d;
+# ours: api/examples/lees_edwards_benchmark.json), both codes in one session, runs of the
+# two codes interleaved. Rates are particle-steps per second of the shear stage, by wall
+# time and by CPU time of the process (LAMMPS: its loop time times its "% CPU use"): on a
+# shared machine the CPU rate is the steadier one, and ratios are quoted from it.
+#   scripts/bench_vs_lammps.sh [REPEAT] [STEPS]      (STEPS at 1024 discs; fewer for more discs)
+# Environment: LAMMPS_MAX_REP (default 8: LAMMPS up to 65536 discs), OURS_MAX_REP (default
+# 32: shearcell up to 1,048,576 discs), CSV (default docs/data/performance/latest.csv),
+# BUILD_DIR or CORE_THROUGHPUT (a built binary), LAMMPS_DECK. Needs the Debian package lammps (WITH_LAMMPS=1 ./scripts/install-deps.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeat=${1:-3}
 steps=${2:-20000}
-deck=${LAMMPS_DECK:-../shared/anchors/lammps/in.shear2d}
+# the shared anchors sit beside the main checkout (also when this is a git worktree of it)
+main_checkout=$(cd "$(git rev-parse --git-common-dir 2>/dev/null || echo .git)/.." && pwd)
+deck=${LAMMPS_DECK:-$main_checkout/../shared/anchors/lammps/in.shear2d}
 build=${BUILD_DIR:-build}
+lammps_max_rep=${LAMMPS_MAX_REP:-8}
+ours_max_rep=${OURS_MAX_REP:-32}
+csv=${CSV:-docs/data/performance/latest.csv}
 command -v lmp >/dev/null || { echo "lmp not found: WITH_LAMMPS=1 ./scripts/install-deps.sh" >&2; exit 2; }
 [ -f "$deck" ] || { echo "LAMMPS deck not found at $deck (set LAMMPS_DECK)" >&2; exit 2; }
-cmake --build "$build" --target core_throughput -j"$(nproc)" >/dev/null
+bench_bin=${CORE_THROUGHPUT:-}  # a core_throughput binary to use instead of building one
+if [ -z "$bench_bin" ]; then
+  cmake --build "$build" --target core_throughput -j2 >/dev/null
+  bench_bin=$build/bin/core_throughput
+fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp "$deck" "$work/in.shear2d"
+mkdir -p "$(dirname "$csv")"
+echo "code,model,n,threads,steps,wall_rate,cpu_rate,peak_rss_bytes" >"$csv"
 
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+steps_for() { awk -v s="$steps" -v n="$1" 'BEGIN {k = int(s * 1024 / n); print (k < 100 ? 100 : k)}'; }
 
-echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-echo "commit: $(git rev-parse --short HEAD 2>/dev/null || echo unknown)  steps: $steps  repeats: $repeat"
+# lammps PAIR REP STEPS -> "wall_rate cpu_rate peak_rss" (medians of $repeat runs)
+lammps() {
+  local walls=() cpus=() rss=()
+  for ((k = 0; k < repeat; k++)); do
+    (cd "$work" && /usr/bin/time -f "rss_kb %M" lmp -in in.shear2d -var PAIR "$1" -var REP "$2" \
+      -var NSTEP "$3" -log none >out.txt 2>time.txt)
+    read -r w c < <(awk '/^Loop time of/ {t=$4; s=$9; n=$12} /% CPU use/ {p=$1} END {
+        sub("%", "", p); printf "%.4e %.4e\n", s * n / t, s * n / (t * p / 100) }' "$work/out.txt")
+    walls+=("$w") cpus+=("$c")
+    rss+=("$(awk '/rss_kb/ {print $2 * 1024}' "$work/time.txt")")
+  done
+  echo "$(printf '%s\n' "${walls[@]}" | median) $(printf '%s\n' "${cpus[@]}" | median) $(printf '%s\n' "${rss[@]}" | median)"
+}
+
+# ours MODEL REP STEPS THREADS -> "wall_rate cpu_rate peak_rss" (medians inside core_throughput)
+ours() {
+  /usr/bin/time -f "rss_kb %M" "$bench_bin" --model "$1" --replicate "$2" \
+    --steps "$3" --repeat "$repeat" --threads "$4" >"$work/ours.txt" 2>"$work/ours_time.txt"
+  awk '/particle-steps/ {for (i = 1; i <= NF; i++) if ($i == "per") c = $(i - 1); w = $(NF - 1)}
+       END {printf "%s %s ", w, c}' "$work/ours.txt"
+  awk '/rss_kb/ {print $2 * 1024}' "$work/ours_time.txt"
+}
+
+row() {  # row CODE MODEL N THREADS STEPS "wall cpu rss"
+  read -r w c r <<<"$6"
+  echo "$1,$2,$3,$4,$5,$w,$c,$r" >>"$csv"
+  printf '%-9s %-17s N=%-8d threads=%d steps=%-6d wall %.3e  cpu %.3e particle-steps/s  peak RSS %6.1f MB (%4.0f B/disc)\n' \
+    "$1" "$2" "$3" "$4" "$5" "$w" "$c" "$(awk -v r="$r" 'BEGIN {print r / 1e6}')" "$(awk -v r="$r" -v n="$3" 'BEGIN {print r / n}')"
+}
+
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN {printf "%.2f", a / b}'; }
+cpu_of() { echo "$1" | awk '{print $2}'; }
+
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "commit: $(git rev-parse --short HEAD 2>/dev/null || echo unknown)  steps at 1024 discs: $steps  repeats: $repeat"
+echo
+echo "## 1 thread, shearcell beside LAMMPS"
+for rep in 1 4 8 32; do
+  n=$((1024 * rep * rep))
+  s=$(steps_for "$n")
+  if ((rep <= lammps_max_rep)); then
+    lf=$(lammps full "$rep" "$s"); row lammps full "$n" 1 "$s" "$lf"
+  fi
+  if ((rep <= ours_max_rep)); then
+    of=$(ours full "$rep" "$s" 1); row shearcell full "$n" 1 "$s" "$of"
+    ((rep <= lammps_max_rep)) && echo "    full model: shearcell / LAMMPS pair granular = x$(ratio "$(cpu_of "$of")" "$(cpu_of "$lf")") (CPU rate)"
+  fi
+  if ((rep <= 4 && rep <= lammps_max_rep && rep <= ours_max_rep)); then
+    lh=$(lammps hertz "$rep" "$s"); row lammps hertz_tangential "$n" 1 "$s" "$lh"
+    oh=$(ours hertz_tangential "$rep" "$s" 1); row shearcell hertz_tangential "$n" 1 "$s" "$oh"
+    echo "    Hertz + tangential: shearcell / LAMMPS gran/hertz/history = x$(ratio "$(cpu_of "$oh")" "$(cpu_of "$lh")") (CPU rate)"
+    oz=$(ours frictionless "$rep" "$s" 1); row shearcell frictionless "$n" 1 "$s" "$oz"
+    echo "    frictionless / full (shearcell) = x$(ratio "$(cpu_of "$oz")" "$(cpu_of "$of")") (CPU rate)"
+  fi
+done
+echo
+echo "## 2 threads vs 1 (shearcell, full model; wall rate: threads pay in wall time only)"
 for rep in 1 4; do
   n=$((1024 * rep * rep))
-  rates=()
-  for ((k = 0; k < repeat; k++)); do
-    ts=$( (cd "$work" && lmp -in in.shear2d -var NSTEP "$steps" -var REP "$rep" -log none) |
-      awk '/Performance:/ {r=$(NF-1)} END {print r}')
-    rates+=("$(awk -v t="$ts" -v n="$n" 'BEGIN {printf "%.4e", t * n}')")
-  done
-  lammps=$(printf '%s\n' "${rates[@]}" | median)
-  ours_full=$("$build/bin/core_throughput" --replicate "$rep" --steps "$steps" --repeat "$repeat" --model full |
-    awk '/particle-steps/ {print $(NF-1)}')
-  ours_free=$("$build/bin/core_throughput" --replicate "$rep" --steps "$steps" --repeat "$repeat" --model frictionless |
-    awk '/particle-steps/ {print $(NF-1)}')
-  awk -v n="$n" -v l="$lammps" -v f="$ours_full" -v g="$ours_free" 'BEGIN {
-    printf "N=%-6d LAMMPS full %.3e | shearcell full %.3e (x%.2f) | shearcell frictionless %.3e (x%.2f of full)  [particle-steps/s]\n",
-      n, l, f, f / l, g, g / f }'
+  s=$(steps_for "$n")
+  o1=$(ours full "$rep" "$s" 1); row shearcell full "$n" 1 "$s" "$o1"
+  o2=$(ours full "$rep" "$s" 2); row shearcell full "$n" 2 "$s" "$o2"
+  echo "    2 threads / 1 thread = x$(ratio "$(echo "$o2" | awk '{print $1}')" "$(echo "$o1" | awk '{print $1}')") (wall rate)"
 done
+echo
+echo "rows written to $csv (plot: /usr/bin/python3 scripts/plot_performance.py $csv)"

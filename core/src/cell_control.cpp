@@ -68,7 +68,7 @@ void CellControl::advance_lees_edwards(World& w) const {
   const double shift = cell.shear_rate * cell.ly * times_.dt;
   cell.le_offset += shift;
   cell.le_offset -= cell.lx * std::floor(cell.le_offset / cell.lx);
-  w.box_motion += std::abs(shift);
+  w.sheared_strain += std::abs(cell.shear_rate) * times_.dt;  // see World::streaming_rate
 }
 
 void CellControl::barostat_kick(World& w, double half) const {

@@ -33,13 +33,15 @@ void kick_and_drift(World& w, double dt, SpinSettings spin) {
   const Translation t(d);
   double* x = d.x.data();
   double* y = d.y.data();
+  // The list's displacements are taken about the streaming profile (World::streaming_rate).
+  const double profile_dt = w.streaming_rate() * dt, middle = 0.5 * w.cell.ly;
   for (std::size_t i = 0; i < w.free_count; ++i) {
     t.vx[i] += t.fx[i] * t.im[i] * half;
     t.vy[i] += t.fy[i] * t.im[i] * half;
     const double ddx = t.vx[i] * dt, ddy = t.vy[i] * dt;
     x[i] += ddx;
     y[i] += ddy;
-    w.displace(i, ddx, ddy);
+    w.displace(i, ddx - profile_dt * (y[i] - middle), ddy);
   }
   if (spin.torque_active) kick_spin(d, half);
   if (spin.spin_any) {

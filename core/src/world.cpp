@@ -48,6 +48,7 @@ std::optional<Failure> World::finish(BoundaryType type, double skin_setting) {
 
   double r_max = 0;
   for (double r : d.radius) r_max = std::max(r_max, r);
+  max_radius = r_max;
   const double need = 2 * (2 * r_max + skin);
   if (cell.lx < need || (periodic_y() && cell.ly < need))
     return Failure{"invalid_scene",
@@ -60,12 +61,17 @@ std::optional<Failure> World::finish(BoundaryType type, double skin_setting) {
 }
 
 void World::refresh_list() {
-  if (!list.stale(std::sqrt(max_disp2), box_motion)) return;
+  // A pair whose skin can close has |y separation| < 2 R_max + 4 u all along (u: the largest
+  // displacement about the profile), so the profile moved it by at most strain times that.
+  const double u = std::sqrt(max_disp2);
+  const double profile_motion = sheared_strain * (2 * max_radius + 4 * u);
+  if (!list.stale(u, box_motion + profile_motion)) return;
   list.build(d, geometry(), skin, true);
   std::fill(disp_x.begin(), disp_x.end(), 0.0);
   std::fill(disp_y.begin(), disp_y.end(), 0.0);
   max_disp2 = 0;
   box_motion = 0;
+  sheared_strain = 0;
 }
 
 double World::solid_fraction() const {

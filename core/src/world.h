@@ -30,9 +30,12 @@ struct World {
   std::size_t top_begin = 0;   ///< discs [top_begin, size) are the top wall
   double mean_diameter = 1, free_area = 0, skin = 0;
 
-  // neighbour-list bookkeeping: displacements since the last build
+  // neighbour-list bookkeeping since the last build: the discs' displacements (about the
+  // streaming profile under Lees-Edwards, see streaming_rate()), how far images moved, and
+  // the Lees-Edwards strain
   std::vector<double> disp_x, disp_y;
-  double max_disp2 = 0, box_motion = 0;
+  double max_disp2 = 0, box_motion = 0, sheared_strain = 0;
+  double max_radius = 0;
 
   bool walls() const { return boundary == BoundaryType::walls; }
   bool lees_edwards() const { return boundary == BoundaryType::lees_edwards; }
@@ -53,6 +56,12 @@ struct World {
     const double d2 = disp_x[i] * disp_x[i] + disp_y[i] * disp_y[i];
     if (d2 > max_disp2) max_disp2 = d2;
   }
+  /// The shear rate of the profile the list's displacements are taken about: under
+  /// Lees-Edwards the images move with the profile, so only motion about it (and the
+  /// profile's change of a pair's separation, sheared_strain times its y separation) can
+  /// close a pair's skin. The absolute motion grows with the cell height: at a million
+  /// discs it rebuilt the list every ~20 steps.
+  double streaming_rate() const { return lees_edwards() ? cell.shear_rate : 0.0; }
   /// Rebuilds the list once a disc or the box moved by more than the skin allows.
   void refresh_list();
 
