@@ -6,9 +6,9 @@
 // scripts/bench_vs_lammps.sh runs LAMMPS beside it.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -59,22 +59,31 @@ Options parse(int argc, char** argv) {
 }
 
 /// Copies the packing k x k times side by side (fresh springs: the replica starts unsheared).
+/// The arrays are sized once: grown disc by disc they would hold up to twice their size,
+/// which the peak memory of a million discs would count.
 Snapshot replicate(const Snapshot& s, int k) {
   Snapshot out = s;
   if (k <= 1) return out;
+  const std::size_t n = s.discs.size();
   out.discs = DiscState{};
+  out.discs.resize(n * static_cast<std::size_t>(k) * static_cast<std::size_t>(k));
+  DiscState& d = out.discs;
+  std::size_t j = 0;
   for (int a = 0; a < k; ++a)
     for (int b = 0; b < k; ++b)
-      for (std::size_t i = 0; i < s.discs.size(); ++i) {
-        const auto j = out.discs.add(s.discs.x[i] + a * s.cell.lx, s.discs.y[i] + b * s.cell.ly,
-                                     s.discs.radius[i], 1.0, s.discs.kind[i]);
-        out.discs.mass[j] = s.discs.mass[i];
-        out.discs.inertia[j] = s.discs.inertia[i];
-        out.discs.inv_mass[j] = s.discs.inv_mass[i];
-        out.discs.inv_inertia[j] = s.discs.inv_inertia[i];
-        out.discs.vx[j] = s.discs.vx[i];
-        out.discs.vy[j] = s.discs.vy[i];
-        out.discs.omega[j] = s.discs.omega[i];
+      for (std::size_t i = 0; i < n; ++i, ++j) {
+        d.x[j] = s.discs.x[i] + a * s.cell.lx;
+        d.y[j] = s.discs.y[i] + b * s.cell.ly;
+        d.radius[j] = s.discs.radius[i];
+        d.kind[j] = s.discs.kind[i];
+        d.id[j] = static_cast<std::int64_t>(j);
+        d.mass[j] = s.discs.mass[i];
+        d.inertia[j] = s.discs.inertia[i];
+        d.inv_mass[j] = s.discs.inv_mass[i];
+        d.inv_inertia[j] = s.discs.inv_inertia[i];
+        d.vx[j] = s.discs.vx[i];
+        d.vy[j] = s.discs.vy[i];
+        d.omega[j] = s.discs.omega[i];
       }
   out.springs.clear();
   out.cell.lx *= k;

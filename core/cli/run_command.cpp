@@ -38,7 +38,8 @@ const char* const run_usage =
     "                       trajectory is truncated to the checkpoint and appended to, and\n"
     "                       the result equals that of an uninterrupted run\n"
     "  --checkpoint FILE    checkpoint file (default: the trajectory's name + .ckpt)\n"
-    "  --threads N          threads for the force and integration loops (default 1)\n"
+    "  --threads N          threads for the force and integration loops (default 0: chosen\n"
+    "                       from the disc count, 1 below 16384 discs)\n"
     "  --stop-after-steps N stop as on Ctrl-C once N steps are done (checkpointed; resume\n"
     "                       with --resume); for splitting long runs and for tests\n"
     "\n"
@@ -82,7 +83,7 @@ int run_command(const std::vector<std::string>& args) {
   if (!out) throw UsageError("--out FILE.h5 is required");
   const std::string checkpoint = cl.value("--checkpoint").value_or(*out + ".ckpt");
   EngineOptions options;
-  options.threads = static_cast<int>(cl.integer("--threads", 1, 1024).value_or(1));
+  options.threads = static_cast<int>(cl.integer("--threads", 0, 1024).value_or(0));
   const auto stop_after =
       cl.integer("--stop-after-steps", 1, std::numeric_limits<long long>::max());
 

@@ -361,7 +361,7 @@ struct Simulation::Impl {
   RunResult run_protocol(RunObserver& obs, const CancelToken& cancel) {
     started = Clock::now();
     // The team lives for this call only; every return below ends it.
-    WorkerTeam workers(std::max(1, options.threads));
+    WorkerTeam workers(options.threads > 0 ? options.threads : auto_thread_count(world.size()));
     struct TeamScope {
       WorkerTeam*& slot;
       ~TeamScope() { slot = nullptr; }

@@ -1,5 +1,7 @@
 #include "worker_team.h"
 
+#include <algorithm>
+
 namespace shearcell {
 
 namespace {
@@ -12,6 +14,11 @@ void wait_until(Ready ready) {
 }
 
 }  // namespace
+
+int auto_thread_count(std::size_t discs) {
+  const auto hardware = static_cast<std::size_t>(std::max(1u, std::thread::hardware_concurrency()));
+  return static_cast<int>(std::clamp<std::size_t>(discs / kDiscsPerThread, 1, hardware));
+}
 
 WorkerTeam::WorkerTeam(int threads) {
   for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });

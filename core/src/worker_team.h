@@ -33,6 +33,13 @@ class WorkerTeam {
   std::atomic<bool> stopping_{false};
 };
 
+/// The team for `discs` discs when the caller leaves the count open: one thread per
+/// kDiscsPerThread discs, at least 1, at most the hardware's threads. Below 2 x
+/// kDiscsPerThread a second thread costs more in hand-overs than it saves (at 1024 discs 2
+/// threads ran at 0.5x of one; at 16384, 1.38x: docs/performance.md).
+inline constexpr std::size_t kDiscsPerThread = 8192;
+int auto_thread_count(std::size_t discs);
+
 /// [begin, end) of part `part` of `parts` equal slices of n items.
 inline std::pair<std::size_t, std::size_t> slice(std::size_t n, int part, int parts) {
   const auto p = static_cast<std::size_t>(part), k = static_cast<std::size_t>(parts);

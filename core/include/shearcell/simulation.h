@@ -106,7 +106,9 @@ struct RunResult {
 };
 
 struct EngineOptions {
-  int threads = 1;                   ///< threads for the force and integration loops
+  /// threads for the force and integration loops; 0: chosen from the disc count
+  /// (auto_thread_count in worker_team.h: 1 thread where a team would not pay)
+  int threads = 1;
   double progress_interval_s = 0.5;  ///< wall seconds between progress callbacks
   bool checkpoint_on_cancel = true;
 };
