@@ -28,14 +28,15 @@ def main():
     if not series:
         sys.exit("no single-thread rows in " + sys.argv[1])
     fig, (rate_ax, mem_ax) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for (code, model), points in sorted(series.items()):
+    for index, ((code, model), points) in enumerate(sorted(series.items())):
         points.sort()
+        color = f"C{index}"  # the same series has the same colour in both panels
         n = [p[0] for p in points]
         style = "-o" if code == "shearcell" else "--s"
         label = f"{code} {model}"
-        rate_ax.loglog(n, [p[1] for p in points], style, label=label)
+        rate_ax.loglog(n, [p[1] for p in points], style, color=color, label=label)
         if model in ("full", "hertz_tangential"):
-            mem_ax.loglog(n, [p[2] for p in points], style, label=label)
+            mem_ax.loglog(n, [p[2] for p in points], style, color=color, label=label)
     rate_ax.set_xlabel("discs N")
     rate_ax.set_ylabel("particle-steps per CPU second (1 thread)")
     rate_ax.set_title("throughput of the shear stage")
