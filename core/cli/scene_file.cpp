@@ -27,6 +27,13 @@ SceneFile::SceneFile(const std::string& path) : path_(path) {
   text_ = buf.str();
   json::ParsedScene parsed = json::parse_scene(text_);
   errors_ = std::move(parsed.errors);
+  if (parsed.from_job) {
+    // A job id names a packing of the service's store, which the command line cannot see.
+    errors_.push_back({"/particles/from_job",
+                       "names a job of the service (shearcelld); the command line reads a "
+                       "packing file: give particles.from_file"});
+    return;
+  }
   scene_ = std::move(parsed.scene);
   if (scene_ && scene_->particles.from_file) {
     const fs::path p(*scene_->particles.from_file);

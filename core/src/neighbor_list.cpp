@@ -85,7 +85,8 @@ void NeighborList::build(const DiscState& discs, const CellGeometry& geom, doubl
         row = wrap_index(row, ny);
       }
       for (int k = 0; k < std::min(col_count, nx); ++k) {
-        const auto c = static_cast<std::size_t>(row * nx + wrap_index(col_begin + k, nx));
+        const int cell = row * nx + wrap_index(col_begin + k, nx);
+        const auto c = static_cast<std::size_t>(cell);
         for (auto s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const auto j = cell_items_[static_cast<std::size_t>(s)];
           if (static_cast<std::size_t>(j) > i) candidates_.push_back(j);

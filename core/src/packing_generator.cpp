@@ -61,7 +61,8 @@ bool place_without_overlap(const std::vector<double>& radii, double w, double y0
         }
         for (int dx = -1; dx <= 1 && !overlaps; ++dx) {
           const int col = ((cx + dx) % nx + nx) % nx;
-          for (const std::size_t j : grid[static_cast<std::size_t>(row * nx + col)]) {
+          const int neighbour = row * nx + col;
+          for (const std::size_t j : grid[static_cast<std::size_t>(neighbour)]) {
             double ddx = x - px[j], ddy = y - py[j];
             ddx -= w * std::nearbyint(ddx / w);
             if (periodic_y) ddy -= h * std::nearbyint(ddy / h);
@@ -76,7 +77,8 @@ bool place_without_overlap(const std::vector<double>& radii, double w, double y0
       if (!overlaps) {
         px[i] = x;
         py[i] = y;
-        grid[static_cast<std::size_t>(cy * nx + cx)].push_back(i);
+        const int own = cy * nx + cx;
+        grid[static_cast<std::size_t>(own)].push_back(i);
         placed = true;
       }
     }

@@ -11,6 +11,11 @@ const char* to_string(NormalModel m) {
   return name ? name : "unregistered";
 }
 
+const std::vector<NormalModel>& normal_models() {
+  static const std::vector<NormalModel> models = laws::NormalLaws::models();
+  return models;
+}
+
 const char* to_string(RadiusDistribution d) {
   switch (d) {
     case RadiusDistribution::uniform_mass:

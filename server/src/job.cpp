@@ -66,7 +66,6 @@ bool Job::load_scene_locked() {
   json::ParsedScene parsed = json::parse_scene(scene_doc);
   if (!parsed.scene) return false;
   scene = std::move(*parsed.scene);
-  if (!packing_path.empty()) scene.particles.from_file = packing_path;
   return true;
 }
 

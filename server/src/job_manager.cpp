@@ -119,8 +119,8 @@ std::optional<ServiceError> JobManager::prepare(const nlohmann::json& doc,
   out.doc = doc;
   out.scene = std::move(*parsed.scene);
   out.packing_path.clear();
-  if (out.scene.particles.from_job) {
-    const std::string& src = *out.scene.particles.from_job;
+  if (parsed.from_job) {
+    const std::string& src = *parsed.from_job;
     const std::string ptr = prefix + "/particles/from_job";
     auto job = IdGenerator::valid(src, 'j') ? find(src) : nullptr;
     if (!job) return invalid({{ptr, "no job '" + src.substr(0, 64) + "'"}});
@@ -133,7 +133,6 @@ std::optional<ServiceError> JobManager::prepare(const nlohmann::json& doc,
       return invalid({{ptr, "job " + src + " has no final checkpoint"}});
     // With a frame, the packing is that frame of the job's trajectory (fresh springs).
     out.packing_path = out.scene.particles.frame ? store_.job_file(src, "trajectory.h5") : ckpt;
-    out.scene.particles.from_file = out.packing_path;
   }
   return std::nullopt;
 }

@@ -182,8 +182,12 @@ RunOutcome JobRunner::run(const JobSpec& spec, JobListener& listener, CancelToke
         skip = spec.logged_observables;
         listener.on_log(spec.id, "no checkpoint: restarted from the beginning");
       }
-      // particles.from_job was resolved to particles.from_file (spec.packing_path).
-      sim = run::make_simulation(spec.scene, run::PackingSource::of(spec.scene), options);
+      // particles.from_job was resolved to a file of that job (spec.packing_path).
+      const run::PackingSource source =
+          spec.packing_path.empty()
+              ? run::PackingSource::of(spec.scene)
+              : run::PackingSource::packing_file(spec.packing_path, spec.scene.particles.frame);
+      sim = run::make_simulation(spec.scene, source, options);
     }
     if (!sim) {
       out.failure = make_failure(FailureKind::internal, "the engine did not build the simulation");

@@ -107,7 +107,6 @@ std::optional<NodeRun> NodeRunFiles::read_run(const std::string& job_dir, std::s
     return std::nullopt;
   }
   run.spec.scene = std::move(*parsed.scene);
-  if (!run.spec.packing_path.empty()) run.spec.scene.particles.from_file = run.spec.packing_path;
   return run;
 }
 

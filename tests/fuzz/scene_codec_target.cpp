@@ -30,7 +30,7 @@ int scene_codec_input(const std::uint8_t* data, std::size_t size) {
   }
   if (!parsed.scene) return 0;
   (void)estimate_work(*parsed.scene);
-  const nlohmann::json explicit_form = json::to_json(*parsed.scene);
+  const nlohmann::json explicit_form = json::to_json(*parsed.scene, parsed.from_job);
   const json::ParsedScene again = json::parse_scene(explicit_form);
   if (!again.scene) {
     std::fprintf(stderr, "to_json gave a scene parse_scene refuses: %s at '%s'\n%s\n",

@@ -125,6 +125,16 @@ def case_validate():
           "unknown field pointer with suggestion")
     r = run("run", bad, "--out", "bad.h5")
     check(r.returncode == 2 and "/particles/count" in r.stderr, "run of a bad scene exits 2")
+    # A service job id is refused by name: the command line has no job store.
+    with open(SCENE) as f:
+        from_job = json.load(f)
+    from_job["particles"] = {"from_job": "j00000000000000000000"}
+    from_job_path = os.path.join(work, "from_job.json")
+    with open(from_job_path, "w") as f:
+        json.dump(from_job, f)
+    r = run("validate", from_job_path)
+    check(r.returncode == 2 and "/particles/from_job" in r.stderr and "from_file" in r.stderr,
+          f"validate of a from_job scene exits 2 naming from_file (got {r.returncode}: {r.stderr})")
     r = run("validate", SCENE)
     check(r.returncode == 0 and "t_c:" in r.stdout and "dt:" in r.stdout
           and "contact laws:" in r.stdout, "validate of a good scene prints t_c, dt, laws")

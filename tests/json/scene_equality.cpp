@@ -74,8 +74,9 @@ std::string first_difference(const Scene& a, const Scene& b) {
   if (a.seed != b.seed) return "seed";
   const Particles& p = a.particles;
   const Particles& q = b.particles;
-  if (std::tie(p.density, p.count, p.initial_solid_fraction, p.from_file, p.from_job, p.frame) !=
-      std::tie(q.density, q.count, q.initial_solid_fraction, q.from_file, q.from_job, q.frame)) {
+  if (std::tie(p.density, p.count, p.initial_solid_fraction, p.from_file, p.external_packing,
+               p.frame) != std::tie(q.density, q.count, q.initial_solid_fraction, q.from_file,
+                                    q.external_packing, q.frame)) {
     return "particles (a scalar)";
   }
   if (!same(p.radius, q.radius)) return "particles.radius";

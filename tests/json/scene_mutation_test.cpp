@@ -69,7 +69,7 @@ TEST(SceneMutation, ArbitraryValuesNeverThrowAndErrorsPointIntoTheDocument) {
       for (const auto& error : parsed.errors) EXPECT_TRUE(points_into(doc, error)) << doc.dump();
       if (parsed.scene) {
         ++accepted;
-        const auto again = parse_scene(to_json(*parsed.scene));
+        const auto again = parse_scene(to_json(*parsed.scene, parsed.from_job));
         ASSERT_TRUE(again.scene.has_value()) << describe(again.errors) << doc.dump();
         EXPECT_EQ(first_difference(*parsed.scene, *again.scene), "") << doc.dump();
       } else {

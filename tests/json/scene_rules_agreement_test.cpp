@@ -125,6 +125,96 @@ TEST(SceneRules, ValidateGivesPointerKindAndDetailAsTheCodecReportsThem) {
   }
 }
 
+/// The error at `pointer`, or a failure.
+SceneError error_at(const std::vector<SceneError>& errors, const std::string& pointer) {
+  for (const SceneError& e : errors)
+    if (e.pointer == pointer) return e;
+  std::string all;
+  for (const SceneError& e : errors) all += e.pointer + ": " + e.detail + "\n";
+  ADD_FAILURE() << "no error at " << pointer << "; got:\n" << all;
+  return SceneError{};
+}
+
+// The shape rules on values live in the core: a scene built in C++ that breaks them is
+// refused by validate at the pointer the JSON route reports, with the same detail.
+TEST(SceneRules, CodeBuiltSceneBreakingAShapeRuleIsRefusedWhereJsonIs) {
+  Scene s = built_in_code();
+  s.particles.radius.max = 0.2;    // < min 0.25
+  s.boundary.box = Vec2{10, 10};   // walls build their own cell
+  s.protocol[0].time = 5.0;        // a run stage's field in a compress stage
+  s.protocol[1].until = {};        // a relax stage with no end
+  s.protocol[2].shear_rate = 0.1;  // and its inertial_number
+  s.integration.dt = 1e-4;         // and its dt_fraction
+  s.integration.dt_fraction = 0.01;
+  s.output.checkpoint_every = Interval{IntervalUnit::time, 1.0};  // checkpoints take no time
+  const std::vector<SceneError> errors = validate(s);
+  EXPECT_EQ(errors.size(), 7u);
+  EXPECT_EQ(error_at(errors, "/particles/radius/max").detail, "must be >= min (0.25), got 0.2");
+  EXPECT_EQ(error_at(errors, "/boundary/box").detail,
+            "not allowed with walls: the cell is built around the generated discs");
+  EXPECT_EQ(error_at(errors, "/protocol/0/time").detail, "not allowed in a 'compress' stage");
+  EXPECT_EQ(error_at(errors, "/protocol/1").detail, "a relax stage needs until, steps, or both");
+  EXPECT_EQ(error_at(errors, "/protocol/2/shear_rate").detail,
+            "give inertial_number or shear_rate, not both");
+  EXPECT_EQ(error_at(errors, "/integration/dt_fraction").detail,
+            "give dt or dt_fraction, not both");
+  EXPECT_EQ(error_at(errors, "/output/checkpoint_every/time").detail,
+            "not allowed: checkpoint_every takes one of steps, strain, seconds");
+  for (const SceneError& e : errors) EXPECT_EQ(e.kind, SceneErrorKind::invalid) << e.pointer;
+
+  // The same mistakes in JSON (those JSON can spell) are reported alike.
+  nlohmann::json doc = same_in_json();
+  doc["particles"]["radius"]["max"] = 0.2;
+  doc["boundary"]["box"] = {10, 10};
+  doc["protocol"][0]["time"] = 5.0;
+  doc["protocol"][1].erase("until");
+  doc["protocol"][2]["shear_rate"] = 0.1;
+  doc["integration"] = {{"dt", 1e-4}, {"dt_fraction", 0.01}};
+  const std::vector<FieldError> parsed = errors_of(doc);
+  for (const SceneError& e : errors) {
+    if (e.pointer.starts_with("/output")) continue;  // a unit the codec does not even read
+    const bool found = std::any_of(parsed.begin(), parsed.end(), [&](const FieldError& p) {
+      return p.pointer == e.pointer && p.detail == e.detail;
+    });
+    EXPECT_TRUE(found) << e.pointer << " not reported alike by the codec: " << describe(parsed);
+  }
+  EXPECT_EQ(parsed.size(), errors.size() - 1) << describe(parsed);
+}
+
+TEST(SceneRules, CodeBuiltListedDiscsAndPeriodicBoundary) {
+  Scene s;
+  s.contact.normal = {NormalModel::linear, 1e4, 0};
+  s.particles.discs = {
+      {{1, 1}, 0.5, {0, 0}, 0}, {{1, 1}, 0.5, {0, 0}, 0}, {{12, 1}, 0.5, {0, 0}, 0}};
+  s.boundary.type = BoundaryType::periodic;
+  s.boundary.box = Vec2{10, 10};
+  s.boundary.solid_fraction = 0.5;  // a second control
+  Stage shear;
+  shear.kind = StageKind::shear;
+  shear.shear_rate = 0.1;
+  shear.steps = 10;
+  s.protocol = {shear};
+  s.output.frames_every = Interval{IntervalUnit::strain, 0.1};
+  std::vector<SceneError> errors = validate(s);
+  EXPECT_EQ(error_at(errors, "/boundary").detail,
+            "give exactly one of confining_pressure, solid_fraction and box");
+  EXPECT_NE(error_at(errors, "/particles/discs/1/position").detail.find("same centre as disc 0"),
+            std::string::npos);
+  EXPECT_EQ(error_at(errors, "/particles/discs/2/position").detail,
+            "lies outside the box [0, 10) x [0, 10)");
+  EXPECT_EQ(error_at(errors, "/protocol/0/stage").detail,
+            "a shear stage needs a lees_edwards or walls boundary, not periodic");
+  EXPECT_EQ(errors.size(), 4u);
+  s.protocol[0].kind = StageKind::run;  // the strain interval then has no shear
+  s.protocol[0].shear_rate.reset();
+  errors = validate(s);
+  EXPECT_EQ(error_at(errors, "/output/frames_every/strain").detail,
+            "a strain interval needs a shear stage in the protocol");
+  s.particles.count = 5;  // two forms
+  EXPECT_NE(error_at(validate(s), "/particles").detail.find("give exactly one form"),
+            std::string::npos);
+}
+
 TEST(SceneRules, HertzTimeScaleRuleIsTheEnginesSource) {
   Scene s = built_in_code();
   s.boundary.type = BoundaryType::lees_edwards;

@@ -265,8 +265,19 @@ TEST(Particles, PackingForms) {
   EXPECT_TRUE(scene.particles.from_packing());
 
   auto doc = packing_scene();
-  doc["particles"] = {{"from_job", "job-17"}};
-  EXPECT_EQ(scene_of(doc).particles.from_job, "job-17");
+  // A job id stays beside the engine's scene, which only knows its discs come from a
+  // packing given from outside; the writer puts it back.
+  doc["particles"] = {{"from_job", "job-17"}, {"frame", 2}};
+  const ParsedScene from_job = parse_scene(doc);
+  ASSERT_TRUE(from_job.scene) << describe(from_job.errors);
+  EXPECT_EQ(from_job.from_job, "job-17");
+  EXPECT_TRUE(from_job.scene->particles.external_packing);
+  EXPECT_TRUE(from_job.scene->particles.from_packing());
+  EXPECT_FALSE(from_job.scene->particles.from_file);
+  EXPECT_EQ(from_job.scene->particles.frame, 2);
+  EXPECT_EQ(to_json(*from_job.scene, from_job.from_job)["particles"],
+            json({{"from_job", "job-17"}, {"frame", 2}}));
+  EXPECT_FALSE(parse_scene(packing_scene()).from_job);
   doc["particles"] = {{"from_job", "job-17"}, {"from_file", "a.h5"}};
   EXPECT_TRUE(has_error(errors_of(doc), "/particles/from_job", "not both"));
   doc["particles"] = {{"frame", 2}};

@@ -227,5 +227,28 @@ TEST(SchemaAgreement, EveryListedNameIsKnownAndNoOtherIs) {
   }
 }
 
+// The normal laws are the engine's table (core/src/laws/normal_laws.h), which the codec
+// reads; the schema lists them by hand, so a law added to the table and not to the schema
+// (or the reverse) fails here.
+TEST(SchemaAgreement, NormalModelEnumIsTheLawRegistry) {
+  const json schema = load_schema();
+  const json& listed = schema.at(json::json_pointer("/$defs/normal_law/properties/model/enum"));
+  std::vector<std::string> registered;
+  for (const NormalModel model : normal_models()) registered.emplace_back(to_string(model));
+  ASSERT_FALSE(registered.empty());
+  EXPECT_EQ(listed.get<std::vector<std::string>>(), registered);
+  EXPECT_EQ(schema.at(json::json_pointer("/$defs/normal_law/properties/model/default")),
+            to_string(NormalModel::hertz));
+  // The codec takes every registered name, and only those.
+  for (const std::string& name : registered) {
+    auto doc = walls_scene();
+    doc["contact"]["normal"]["model"] = name;
+    EXPECT_TRUE(errors_of(doc).empty()) << name << ": " << describe(errors_of(doc));
+  }
+  auto doc = walls_scene();
+  doc["contact"]["normal"]["model"] = "quadratic";
+  EXPECT_TRUE(has_error(errors_of(doc), "/contact/normal/model", "must be one of"));
+}
+
 }  // namespace
 }  // namespace shearcell::json::testing

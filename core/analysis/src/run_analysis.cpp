@@ -116,7 +116,7 @@ void RunAnalysis::add_contact_forces(const ObservableRecord& record,
   for (std::size_t k = 0; k < f.size(); ++k) v[k] = f[k].rolling_torque;
   set.rolling.add_normalised(v);
   std::lock_guard lock(impl_->mutex);
-  impl_->forces.add(record.strain, std::move(set));
+  impl_->forces.add(record.strain, set);  // fixed-size histograms: a copy
 }
 
 void RunAnalysis::add_frame(const Frame& frame, const ObservableRecord& last_record) {

@@ -105,12 +105,14 @@ struct Particles {
   // listed
   std::vector<ListedDisc> discs;
   // prepared packing: a checkpoint (full state) or a trajectory frame (fresh springs)
-  std::optional<std::string> from_file;
-  std::optional<std::string> from_job;  ///< service only: resolved to from_file before the run
-  std::optional<std::int64_t> frame;
+  std::optional<std::string> from_file;  ///< the packing's path
+  /// The discs come from a packing the caller names outside the scene and passes to
+  /// run::make_simulation as its PackingSource (the service's particles.from_job).
+  bool external_packing = false;
+  std::optional<std::int64_t> frame;  ///< with a packing: that trajectory frame
 
   bool listed() const { return !discs.empty(); }
-  bool from_packing() const { return from_file.has_value() || from_job.has_value(); }
+  bool from_packing() const { return from_file.has_value() || external_packing; }
 };
 
 enum class BoundaryType { periodic, lees_edwards, walls };
@@ -214,6 +216,9 @@ struct Scene {
 };
 
 const char* to_string(NormalModel m);
+/// Every normal law the engine has, in its table's order (core/src/laws/normal_laws.h):
+/// the names a scene may give contact.normal.model.
+const std::vector<NormalModel>& normal_models();
 const char* to_string(RadiusDistribution d);
 const char* to_string(BoundaryType t);
 const char* to_string(StageKind k);

@@ -58,12 +58,51 @@ enum class HertzOverlapSource { characteristic_overlap, confining_pressure, impa
 /// Where h* comes from for this scene, whose fastest free disc moves at max_speed.
 HertzOverlapSource hertz_overlap_source(const Scene& scene, double max_speed);
 
+/// The fields of a stage (scene.md) and the kinds that take them: a field of another kind
+/// is refused ("not allowed in a 'run' stage"). The codec admits a stage's JSON keys by
+/// this table; validate refuses a value set in a field its kind does not take.
+enum class StageField {
+  until,
+  solid_fraction,
+  max_steps,
+  inertial_number,
+  shear_rate,
+  strain,
+  steps,
+  time
+};
+const char* to_string(StageField field);
+bool stage_takes(StageKind kind, StageField field);
+
+/// The boundary's type-specific fields and why a type refuses one (the text after
+/// "not allowed "), or nullopt when the type takes it. Used like stage_takes.
+enum class BoundaryField {
+  solid_fraction,
+  box,
+  barostat,
+  aspect_ratio,
+  wall_disc_radius,
+  wall_mass,
+  wall_discs
+};
+const char* to_string(BoundaryField field);
+std::optional<std::string> boundary_refusal(BoundaryType type, BoundaryField field);
+
+/// The output intervals (scene.md) and the units each takes: records and frames follow the
+/// run's strain, steps or time; checkpoints its steps, strain or wall-clock seconds.
+enum class OutputInterval { observables_every, frames_every, checkpoint_every };
+const char* to_string(OutputInterval which);
+const std::vector<IntervalUnit>& interval_units(OutputInterval which);
+
 /// Writes every default into the scene: mu_dynamic of each spring law, dt_fraction from
 /// the preset (or kDefaultDtFraction) when neither dt nor dt_fraction is given, max_steps of
 /// compress stages and of relax stages without steps. Idempotent.
 void resolve_defaults(Scene& scene, const SceneLimits& limits = {});
 
-/// Every rule the scene breaks, in no particular order (the codec sorts by pointer).
+/// Every rule the scene breaks, in no particular order (the codec sorts by pointer): the
+/// particle form and radii, listed discs inside their box, the boundary's controls and
+/// type-specific fields, each stage's fields, ends and targets, dt or dt_fraction, the
+/// output intervals' units, mu_d <= mu_s, the Hertz time scale and the limits.
 /// `unread` lists pointers of fields the caller found in its document but could not read
 /// (the codec's type errors): rules whose premises lie at or under one of them are not
 /// checked, since they would only repeat that error. Accepts a scene before or after

@@ -91,7 +91,7 @@ H5File H5File::open(const H5ErrorContext& ctx, Access access) {
   }
   // The private property h5clear uses: a killed SWMR writer leaves the superblock marked
   // "open for writing", while the SWMR write ordering kept everything flushed consistent.
-  hbool_t clear = 1;
+  hbool_t clear = true;
   if (H5Pexist(fapl.get(), "clear_status_flags") > 0) {
     H5Pset(fapl.get(), "clear_status_flags", &clear);
   }

@@ -39,8 +39,11 @@ TrajectoryReader::TrajectoryReader(const std::string& path)
   }
   discs_ = static_cast<std::int64_t>(top.element_count(kDiscs + "/radius"));
   frames_ = std::min(rows_of(top, kDiscs + "/cell/step"), rows_of(top, kDiscs + "/cell/value"));
-  for (const auto& f : frame_fields())
-    frames_ = std::min(frames_, rows_of(top, kDiscs + "/" + f + "/value"));
+  for (const auto& f : frame_fields()) {
+    std::string dataset = kDiscs;
+    dataset.append("/").append(f).append("/value");
+    frames_ = std::min(frames_, rows_of(top, dataset));
+  }
   const std::string o = TrajectoryLayout::observables;
   observables_ = std::min(rows_of(top, o + "/p/step"), rows_of(top, o + "/stage_index/value"));
   // A file written before an observable existed lacks it: it reads as 0 (docs/trajectory.md).

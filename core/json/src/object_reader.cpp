@@ -17,7 +17,18 @@ ObjectReader::ObjectReader(const nlohmann::json& value, std::string pointer,
 }
 
 ObjectReader::~ObjectReader() {
-  report_unknown_fields();
+  // Reporting allocates, and a destructor must not throw (it may run while an exception
+  // unwinds). If it fails (out of memory), the object is reported unchecked when even that
+  // fits, so that the scene is not taken as clean.
+  try {
+    report_unknown_fields();
+  } catch (...) {
+    try {
+      errors_.push_back({pointer_, "could not be checked for unknown fields (out of memory)"});
+    } catch (...) {
+      // Not even that fits: nothing more can be recorded from a destructor.
+    }
+  }
 }
 
 const nlohmann::json* ObjectReader::field(std::string_view name) {

@@ -25,7 +25,7 @@ class ObjectReader {
  public:
   /// A value that is not an object is reported once here; every read then finds nothing.
   ObjectReader(const nlohmann::json& value, std::string pointer, std::vector<FieldError>& errors);
-  ~ObjectReader();  ///< reports the unknown fields
+  ~ObjectReader();  ///< reports the unknown fields (never throws)
   ObjectReader(const ObjectReader&) = delete;
   ObjectReader& operator=(const ObjectReader&) = delete;
 
@@ -50,13 +50,19 @@ class ObjectReader {
   /// A string naming one of `options` (their names come from shearcell::to_string, the
   /// single list of enum names); a wrong name gets a "did you mean".
   template <class Enum>
-  std::optional<Enum> choice(std::string_view name, std::initializer_list<Enum> options,
+  std::optional<Enum> choice(std::string_view name, const std::vector<Enum>& options,
                              Presence presence = Presence::optional) {
     std::vector<std::string> names;
+    names.reserve(options.size());
     for (const Enum option : options) names.emplace_back(to_string(option));
     const auto index = choice_index(name, names, presence);
     if (!index) return std::nullopt;
-    return std::data(options)[*index];
+    return options[*index];
+  }
+  template <class Enum>
+  std::optional<Enum> choice(std::string_view name, std::initializer_list<Enum> options,
+                             Presence presence = Presence::optional) {
+    return choice(name, std::vector<Enum>(options), presence);
   }
 
   /// Reports `name` as required (what: "a number > 0") when it is absent.

@@ -1,6 +1,9 @@
 // The scene's text form: every field name of the scene lives in this file, each block's
-// reader beside its writer. Validation rules are those of shared/design/physics.md and
-// scene.md; the decisions they leave open are listed in api/scene.md.
+// reader beside its writer. The reader checks syntax and types: names (unknown fields, and
+// fields a stage kind or boundary type does not take, by the core's tables), value types
+// and ranges, required fields, one particle form and one unit per interval by their keys.
+// The rules on values and their combinations are the core's (scene_rules.h: validate),
+// which the reader calls last, so that a scene built in C++ meets the same ones.
 #include "shearcell/json/scene_codec.h"
 
 #include <algorithm>
@@ -30,8 +33,6 @@ constexpr std::array<std::pair<std::string_view, bool OutputFields::*>, 7> kOutp
 /// Always stored (trajectory.md), so accepted in "fields" and otherwise ignored.
 constexpr std::array<std::string_view, 4> kAlwaysStoredFields{"radius", "mass", "id", "kind"};
 
-enum class ParticleForm { invalid, generated, listed, packing };
-
 json write_pair(const Vec2& v) {
   return json::array({v[0], v[1]});
 }
@@ -47,13 +48,11 @@ class SceneReader {
     Scene scene;
     {
       ObjectReader root(doc, "", errors_);
-      if (root.is_object()) {
-        read_root(root, scene);
-      } else {
-        unread_.push_back("");  // nothing was read: no rule applies
-      }
+      if (root.is_object()) read_root(root, scene);
     }
-    // The core's rules, on what could be read; then the defaults the run uses.
+    // The core's rules, on what could be read (a field with an error of its own, or under
+    // one, is a premise they skip); then the defaults the run uses.
+    for (const FieldError& e : errors_) unread_.push_back(e.pointer);
     for (SceneError& e : validate(scene, limits_, unread_)) errors_.push_back(std::move(e));
     resolve_defaults(scene, limits_);
     return finish(std::move(scene));
@@ -70,7 +69,10 @@ class SceneReader {
       return pointer_less(a.pointer, b.pointer);
     });
     ParsedScene parsed;
-    if (errors_.empty()) parsed.scene = std::move(scene);
+    if (errors_.empty()) {
+      parsed.scene = std::move(scene);
+      parsed.from_job = std::move(from_job_);
+    }
     parsed.errors = std::move(errors_);
     return parsed;
   }
@@ -107,12 +109,9 @@ class SceneReader {
     scene.name = root.string("name", true).value_or("");
     scene.seed = root.unsigned_integer("seed").value_or(1);
 
-    ParticleForm form = ParticleForm::invalid;
     if (const auto* particles = root.field("particles")) {
-      form = read_particles(*particles, root.pointer("particles"), scene.particles);
-      if (form == ParticleForm::invalid) unread_.push_back(root.pointer("particles"));
+      read_particles(*particles, root.pointer("particles"), scene.particles);
     } else {
-      unread_.push_back(root.pointer("particles"));
       root.require("particles",
                    "an object: generated (count, radius), listed (discs) or a "
                    "packing (from_file / from_job)");
@@ -124,16 +123,16 @@ class SceneReader {
       root.require("contact", "an object with at least a normal law");
     }
     if (const auto* boundary = root.field("boundary")) {
-      scene.boundary = read_boundary(*boundary, root.pointer("boundary"), form, scene.particles);
+      scene.boundary = read_boundary(*boundary, root.pointer("boundary"));
     } else {
       root.require("boundary", "an object with a type");
-      unread_.push_back(root.pointer("boundary"));
     }
     // Stage rules depend on the boundary; without one they would only repeat its absence.
-    const bool boundary_given = root.has("boundary");
     if (const auto* protocol = root.field("protocol")) {
-      if (boundary_given) {
+      if (root.has("boundary")) {
         scene.protocol = read_protocol(*protocol, root.pointer("protocol"), scene);
+      } else {
+        unread_.push_back(root.pointer("protocol"));
       }
     } else {
       root.require("protocol", "a non-empty array of stages");
@@ -143,18 +142,16 @@ class SceneReader {
     scene.integration =
         read_integration(integration ? *integration : empty_object, root.pointer("integration"));
     if (const auto* output = root.field("output")) {
-      const bool has_shear =
-          !boundary_given || std::any_of(scene.protocol.begin(), scene.protocol.end(),
-                                         [](const Stage& s) { return s.kind == StageKind::shear; });
-      scene.output = read_output(*output, root.pointer("output"), has_shear);
+      scene.output = read_output(*output, root.pointer("output"));
     }
   }
 
   // --- particles -----------------------------------------------------------------------
 
-  ParticleForm read_particles(const json& value, const std::string& pointer, Particles& out) {
+  /// One form by its keys: the keys of two forms cannot be read as either.
+  void read_particles(const json& value, const std::string& pointer, Particles& out) {
     ObjectReader r(value, pointer, errors_);
-    if (!r.is_object()) return ParticleForm::invalid;
+    if (!r.is_object()) return;
     const bool generated = r.has("count") || r.has("radius") || r.has("initial_solid_fraction");
     const bool listed = r.has("discs");
     const bool packing = r.has("from_file") || r.has("from_job") || r.has("frame");
@@ -171,26 +168,28 @@ class SceneReader {
                                 "(listed), or from_file / from_job (a packing)"
                               : "give exactly one form, found " + found);
       r.has("density");  // known in every form; checked once the form is clear
-      return ParticleForm::invalid;
+      return;
     }
 
     if (packing) {
       r.forbid("density", "with a packing: its discs bring their masses");
       out.from_file = r.string("from_file", false);
-      out.from_job = r.string("from_job", false);
+      // A job id is the service's to resolve: it stays beside the scene (ParsedScene).
+      from_job_ = r.string("from_job", false);
+      out.external_packing = r.has("from_job") && !r.has("from_file");
       out.frame = r.integer("frame", IntegerRange::at_least(0));
       if (r.has("from_file") && r.has("from_job")) {
         r.error("from_job", "give from_file or from_job, not both");
       } else if (!r.has("from_file") && !r.has("from_job")) {
         r.error_here("a packing needs from_file or from_job");
       }
-      return ParticleForm::packing;
+      return;
     }
 
     out.density = r.number("density", NumberRange::positive()).value_or(1.0);
     if (listed) {
       read_discs(*r.field("discs"), r.pointer("discs"), out.discs);
-      return ParticleForm::listed;
+      return;
     }
 
     const auto count = r.integer("count", IntegerRange::at_least(1), Presence::required);
@@ -202,7 +201,6 @@ class SceneReader {
     }
     out.initial_solid_fraction =
         r.number("initial_solid_fraction", NumberRange::open_closed(0, 0.9)).value_or(0.3);
-    return ParticleForm::generated;
   }
 
   RadiusSpec read_radius(const json& value, const std::string& pointer) {
@@ -217,20 +215,9 @@ class SceneReader {
     const auto max = r.number("max", NumberRange::positive());
     spec.distribution = distribution.value_or(RadiusDistribution::uniform_mass);
     spec.min = min.value_or(spec.min);
-    if (distribution == RadiusDistribution::monodisperse) {
-      if (min && max && *max != *min) {
-        r.error("max", "must equal min (" + format_number(*min) +
-                           ") for monodisperse discs, or be left out");
-      }
-      spec.max = spec.min;
-    } else if (r.is_object()) {
-      if (!r.has("max")) {
-        r.require("max", "a number >= min");
-      } else if (min && max && *max < *min) {
-        r.error("max", "must be >= min (" + format_number(*min) + "), got " + format_number(*max));
-      }
-      spec.max = max.value_or(spec.min);
-    }
+    // Monodisperse discs have one radius: max may be left out (validate: max == min).
+    if (distribution != RadiusDistribution::monodisperse) r.require("max", "a number >= min");
+    spec.max = max.value_or(spec.min);
     return spec;
   }
 
@@ -301,8 +288,8 @@ class SceneReader {
   NormalLaw read_normal(const json& value, const std::string& pointer) {
     ObjectReader r(value, pointer, errors_);
     NormalLaw law;
-    law.model =
-        r.choice("model", {NormalModel::hertz, NormalModel::linear}).value_or(NormalModel::hertz);
+    // The engine's law table names the models (a new law needs no edit here).
+    law.model = r.choice("model", normal_models()).value_or(NormalModel::hertz);
     law.stiffness = r.number("stiffness", NumberRange::positive(), Presence::required).value_or(0);
     law.damping = r.number("damping", NumberRange::non_negative()).value_or(0);
     return law;
@@ -317,7 +304,6 @@ class SceneReader {
     const auto mu_dynamic = r.number("mu_dynamic", NumberRange::non_negative());
     law.mu_static = mu_static.value_or(0);
     law.mu_dynamic = mu_dynamic;  // its default and its bound are the core's rules
-    if (!mu_static) unread_.push_back(r.pointer("mu_static"));
     return law;
   }
 
@@ -339,8 +325,9 @@ class SceneReader {
 
   // --- boundary ------------------------------------------------------------------------
 
-  Boundary read_boundary(const json& value, const std::string& pointer, ParticleForm form,
-                         const Particles& particles) {
+  /// The fields a boundary type does not take are refused by name (boundary_refusal);
+  /// its controls, its wall rows and its box against the discs are validate's.
+  Boundary read_boundary(const json& value, const std::string& pointer) {
     ObjectReader r(value, pointer, errors_);
     Boundary boundary;
     const auto type =
@@ -360,83 +347,14 @@ class SceneReader {
       boundary.barostat.mass = b.number("mass", NumberRange::positive());
       boundary.barostat.damping = b.number("damping", NumberRange::non_negative());
     }
-    boundary_names_ = {type, r.has("confining_pressure"), r.has("solid_fraction")};
-    if (r.has("confining_pressure") && !boundary.confining_pressure) {
-      unread_.push_back(r.pointer("confining_pressure"));
-    }
-    if (!type) {
-      unread_.push_back(r.pointer("type"));
-      return boundary;
-    }
-
-    if (*type == BoundaryType::walls) {
-      r.forbid("solid_fraction", "with walls: the top wall is pressure controlled");
-      r.forbid("box", "with walls: the cell is built around the generated discs");
-      r.forbid("barostat", "with walls: the top wall is the barostat (wall_mass)");
-      r.require("confining_pressure", "a number > 0 (walls are pressure controlled)");
-      if (boundary.wall_discs == WallDiscs::polydisperse && boundary.wall_disc_radius) {
-        r.error("wall_disc_radius",
-                "not allowed with wall_discs 'polydisperse': its radii are drawn like the grains'");
-      }
-      if (form == ParticleForm::listed) {
-        r.error("type",
-                "walls need generated discs or a packing; listed discs go in a "
-                "periodic or lees_edwards box");
-      }
-      return boundary;
-    }
-
-    for (const char* wall_field : {"aspect_ratio", "wall_disc_radius", "wall_mass", "wall_discs"}) {
-      r.forbid(wall_field, "without walls");
-    }
-    if (*type == BoundaryType::periodic) {
-      r.forbid("barostat", "with a periodic boundary (only lees_edwards has one)");
-    } else if (r.has("barostat") && !r.has("confining_pressure")) {
-      r.error("barostat", "only with confining_pressure: it controls the cell height");
-    }
-    const int controls =
-        int{r.has("confining_pressure")} + int{r.has("solid_fraction")} + int{r.has("box")};
-    if (controls != 1) {
-      r.error_here(std::string(controls == 0 ? "needs" : "give exactly") +
-                   " one of confining_pressure, solid_fraction and box");
-    }
-    if (form == ParticleForm::listed && !r.has("box")) {
-      r.require("box", "[Lx, Ly]: listed discs need the box they lie in");
-    }
-    if (form == ParticleForm::generated) {
-      r.forbid("box",
-               "with generated discs (their box follows from count and "
-               "initial_solid_fraction; give solid_fraction or confining_pressure)");
-    }
-    if (form == ParticleForm::listed && boundary.box) {
-      const Vec2 box = *boundary.box;
-      for (std::size_t i = 0; i < particles.discs.size(); ++i) {
-        const Vec2 p = particles.discs[i].position;
-        if (!(p[0] >= 0 && p[0] < box[0] && p[1] >= 0 && p[1] < box[1])) {
-          error(child_pointer(child_pointer("/particles/discs", i), "position"),
-                "lies outside the box [0, " + format_number(box[0]) + ") x [0, " +
-                    format_number(box[1]) + ")");
-        }
-      }
-      report_coincident_centres(particles.discs);
+    if (!type) return boundary;
+    for (const BoundaryField field :
+         {BoundaryField::solid_fraction, BoundaryField::box, BoundaryField::barostat,
+          BoundaryField::aspect_ratio, BoundaryField::wall_disc_radius, BoundaryField::wall_mass,
+          BoundaryField::wall_discs}) {
+      if (const auto refusal = boundary_refusal(*type, field)) r.forbid(to_string(field), *refusal);
     }
     return boundary;
-  }
-
-  /// Two discs at one point have no contact normal (n = d / |d| is 0/0).
-  void report_coincident_centres(const std::vector<ListedDisc>& discs) {
-    std::vector<std::size_t> order(discs.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return discs[a].position < discs[b].position ||
-             (discs[a].position == discs[b].position && a < b);
-    });
-    for (std::size_t k = 1; k < order.size(); ++k) {
-      if (discs[order[k]].position != discs[order[k - 1]].position) continue;
-      error(child_pointer(child_pointer("/particles/discs", order[k]), "position"),
-            "has the same centre as disc " + std::to_string(order[k - 1]) +
-                ": coincident discs have no contact normal; move one of them");
-    }
   }
 
   // --- protocol ------------------------------------------------------------------------
@@ -458,6 +376,8 @@ class SceneReader {
     return stages;
   }
 
+  /// The fields of another stage kind are refused by name (stage_takes); what a stage
+  /// needs to end, and with what, is validate's.
   Stage read_stage(const json& value, const std::string& pointer, const Scene& scene) {
     ObjectReader r(value, pointer, errors_);
     Stage stage;
@@ -467,34 +387,27 @@ class SceneReader {
                  Presence::required);
     stage.kind = kind.value_or(StageKind::run);
     // A field of another stage kind is named as such, not as unknown.
-    const auto used_by = [&](std::string_view name, std::initializer_list<StageKind> kinds) {
-      if (!kind || std::find(kinds.begin(), kinds.end(), *kind) != kinds.end()) return true;
+    const auto takes = [&](StageField field) {
+      const char* name = to_string(field);
+      if (!kind || stage_takes(*kind, field)) return true;
       r.forbid(name, std::string("in a '") + to_string(*kind) + "' stage");
       return false;
     };
-    using enum StageKind;
-    if (const auto* until =
-            used_by("until", {compress, relax, shear}) ? r.field("until") : nullptr) {
-      stage.until = kind == shear ? read_shear_until(*until, r.pointer("until"))
-                                  : read_until(*until, r.pointer("until"));
+    using enum StageField;
+    if (const auto* until_value = takes(until) ? r.field("until") : nullptr) {
+      stage.until = read_until(*until_value, r.pointer("until"), kind);
     }
-    if (used_by("solid_fraction", {compress})) {
+    if (takes(solid_fraction)) {
       stage.solid_fraction = r.number("solid_fraction", NumberRange::open(0, 1));
     }
-    if (used_by("max_steps", {compress, relax})) {
-      stage.max_steps = r.integer("max_steps", IntegerRange::at_least(1));
-    }
-    if (used_by("inertial_number", {shear})) {
+    if (takes(max_steps)) stage.max_steps = r.integer("max_steps", IntegerRange::at_least(1));
+    if (takes(inertial_number)) {
       stage.inertial_number = r.number("inertial_number", NumberRange::positive());
     }
-    if (used_by("shear_rate", {shear})) {
-      stage.shear_rate = r.number("shear_rate", NumberRange::positive());
-    }
-    if (used_by("strain", {shear})) stage.strain = r.number("strain", NumberRange::positive());
-    if (used_by("steps", {shear, relax, run})) {
-      stage.steps = r.integer("steps", IntegerRange::at_least(1));
-    }
-    if (used_by("time", {run})) stage.time = r.number("time", NumberRange::positive());
+    if (takes(shear_rate)) stage.shear_rate = r.number("shear_rate", NumberRange::positive());
+    if (takes(strain)) stage.strain = r.number("strain", NumberRange::positive());
+    if (takes(steps)) stage.steps = r.integer("steps", IntegerRange::at_least(1));
+    if (takes(time)) stage.time = r.number("time", NumberRange::positive());
     if (const auto* contact = r.field("contact")) {
       ObjectReader c(*contact, r.pointer("contact"), errors_);
       if (c.is_object()) {
@@ -502,88 +415,33 @@ class SceneReader {
         read_contact_blocks(c, *stage.contact, /*is_override=*/true);
       }
     }
-    if (!kind) return stage;
-
-    const BoundaryNames& boundary = boundary_names_;
-    const auto exactly_one = [&](const char* a, const char* b) {
-      if (r.has(a) && r.has(b)) {
-        r.error(b, std::string("give ") + a + " or " + b + ", not both");
-      } else if (!r.has(a) && !r.has(b)) {
-        r.error_here(std::string("a '") + to_string(*kind) + "' stage needs " + a + " or " + b);
-      }
-    };
-    switch (*kind) {
-      case compress: {
-        const bool target_fraction = r.has("solid_fraction") || boundary.solid_fraction;
-        if (!target_fraction && !boundary.confining_pressure) {
-          r.error_here(
-              "a compress stage needs a target: boundary.confining_pressure, "
-              "boundary.solid_fraction or its own solid_fraction");
-        } else if (!target_fraction && !r.has("until")) {
-          r.error_here("a compress stage to a pressure needs an end: until");
-        }
-        break;
-      }
-      case shear:
-        if (boundary.type == BoundaryType::periodic) {
-          r.error("stage", "a shear stage needs a lees_edwards or walls boundary, not periodic");
-        }
-        exactly_one("inertial_number", "shear_rate");
-        exactly_one("strain", "steps");
-        if (r.has("until") && r.has("steps")) {
-          r.error("steps", "until.critical_state caps the stage by strain: give strain, not steps");
-        }
-        if (r.has("inertial_number") && !boundary.confining_pressure) {
-          r.error("inertial_number",
-                  "needs boundary.confining_pressure (I = <d> shear_rate "
-                  "sqrt(density / confining_pressure)); use shear_rate");
-        }
-        break;
-      case relax:
-        if (!r.has("until") && !r.has("steps")) {
-          r.error_here("a relax stage needs until, steps, or both");
-        }
-        if (r.has("steps")) r.forbid("max_steps", "with steps: the stage ends after them");
-        break;
-      case run:
-        exactly_one("steps", "time");
-        break;
-    }
     return stage;
   }
 
-  /// A shear stage ends on the critical state, with its strain as the cap.
-  StopCriteria read_shear_until(const json& value, const std::string& pointer) {
+  /// An until object names at least one criterion; which ones a stage kind may use is
+  /// validate's (a shear stage ends on the critical state, the others on kinetic energy or
+  /// pressure).
+  StopCriteria read_until(const json& value, const std::string& pointer,
+                          std::optional<StageKind> kind) {
     ObjectReader r(value, pointer, errors_);
     StopCriteria until;
-    if (!r.is_object()) return until;
-    const json* critical = r.field("critical_state");
-    if (!critical) {
-      r.error_here("a shear stage's until needs critical_state: true (or leave until out)");
-    } else if (!critical->is_boolean() || !critical->get<bool>()) {
-      r.error("critical_state",
-              "must be true (end the stage at the critical state, strain is the cap), got " +
-                  describe_value(*critical) + "; leave until out to shear the whole strain");
-    } else {
-      until.critical_state = true;
-    }
-    for (const char* other : {"kinetic_energy_per_disc", "pressure_tolerance"}) {
-      r.forbid(other, "in a shear stage (it ends on critical_state or its strain)");
-    }
-    return until;
-  }
-
-  StopCriteria read_until(const json& value, const std::string& pointer) {
-    ObjectReader r(value, pointer, errors_);
-    StopCriteria until;
-    r.forbid("critical_state", "outside a shear stage");
     until.kinetic_energy_per_disc = r.number("kinetic_energy_per_disc", NumberRange::positive());
     until.pressure_tolerance = r.number("pressure_tolerance", NumberRange::positive());
-    if (r.is_object() && !r.has("kinetic_energy_per_disc") && !r.has("pressure_tolerance")) {
-      r.error_here("needs at least one criterion: kinetic_energy_per_disc, pressure_tolerance");
+    if (const json* critical = r.field("critical_state")) {
+      if (critical->is_boolean() && critical->get<bool>()) {
+        until.critical_state = true;
+      } else {
+        r.error("critical_state",
+                "must be true (end the stage at the critical state, strain is the cap), got " +
+                    describe_value(*critical) + "; leave until out to shear the whole strain");
+      }
     }
-    if (r.has("pressure_tolerance") && !boundary_names_.confining_pressure) {
-      r.error("pressure_tolerance", "needs boundary.confining_pressure to compare against");
+    if (r.is_object() && !r.has("kinetic_energy_per_disc") && !r.has("pressure_tolerance") &&
+        !r.has("critical_state")) {
+      r.error_here(kind == StageKind::shear
+                       ? "a shear stage's until needs critical_state: true (or leave until out)"
+                       : "needs at least one criterion: kinetic_energy_per_disc, "
+                         "pressure_tolerance");
     }
     return until;
   }
@@ -601,39 +459,31 @@ class SceneReader {
         r.number("characteristic_overlap", NumberRange::positive());
     integration.max_overlap = r.number("max_overlap", NumberRange::open_closed(0, 1)).value_or(1.0);
     integration.skin = r.number("skin", NumberRange::non_negative()).value_or(0.0);
-    if (r.has("dt") && r.has("dt_fraction")) {
-      r.error("dt_fraction", "give dt or dt_fraction, not both");
-    }
-    if (r.has("dt") && !integration.dt) unread_.push_back(r.pointer("dt"));
-    if (r.has("dt_fraction") && !integration.dt_fraction) {
-      unread_.push_back(r.pointer("dt_fraction"));
-    }
     return integration;
   }
 
   // --- output --------------------------------------------------------------------------
 
-  /// has_shear: a strain interval is only meaningful when some stage shears.
-  Output read_output(const json& value, const std::string& pointer, bool has_shear) {
+  Output read_output(const json& value, const std::string& pointer) {
     ObjectReader r(value, pointer, errors_);
     Output output;
-    const auto interval = [&](std::string_view name, std::initializer_list<IntervalUnit> units) {
-      const auto* field = r.field(name);
+    const auto interval = [&](OutputInterval which) {
+      const auto* field = r.field(to_string(which));
       if (field == nullptr) return std::optional<Interval>{};
-      return read_interval(*field, r.pointer(name), units, has_shear);
+      return read_interval(*field, r.pointer(to_string(which)), interval_units(which));
     };
-    using enum IntervalUnit;
-    output.observables_every = interval("observables_every", {strain, steps, time});
-    output.frames_every = interval("frames_every", {strain, steps, time});
-    output.checkpoint_every = interval("checkpoint_every", {steps, strain, seconds});
+    output.observables_every = interval(OutputInterval::observables_every);
+    output.frames_every = interval(OutputInterval::frames_every);
+    output.checkpoint_every = interval(OutputInterval::checkpoint_every);
     if (const auto* fields = r.field("fields")) {
       output.fields = read_output_fields(*fields, r.pointer("fields"));
     }
     return output;
   }
 
+  /// One of the units the interval takes, by its key.
   std::optional<Interval> read_interval(const json& value, const std::string& pointer,
-                                        std::initializer_list<IntervalUnit> units, bool has_shear) {
+                                        const std::vector<IntervalUnit>& units) {
     ObjectReader r(value, pointer, errors_);
     std::optional<Interval> interval;
     std::string listing;
@@ -651,9 +501,6 @@ class SceneReader {
       } else {
         amount = r.number(name, NumberRange::positive());
       }
-      if (unit == IntervalUnit::strain && !has_shear) {
-        r.error(name, "a strain interval needs a shear stage in the protocol");
-      }
       if (amount) interval = Interval{unit, *amount};
     }
     if (r.is_object() && given != 1) {
@@ -670,6 +517,7 @@ class SceneReader {
     }
     for (const auto& [name, flag] : kOutputFieldFlags) fields.*flag = false;
     std::vector<std::string> known;
+    known.reserve(kOutputFieldFlags.size() + kAlwaysStoredFields.size());
     for (const auto& row : kOutputFieldFlags) known.emplace_back(row.first);
     for (const auto name : kAlwaysStoredFields) known.emplace_back(name);
     for (std::size_t i = 0; i < value.size(); ++i) {
@@ -690,19 +538,12 @@ class SceneReader {
     return fields;
   }
 
-  /// What the boundary names, valid or not: rules of other blocks that depend on it
-  /// (a shear stage's inertial number needs a pressure) then do not repeat its errors.
-  struct BoundaryNames {
-    std::optional<BoundaryType> type;
-    bool confining_pressure = false;
-    bool solid_fraction = false;
-  };
-
   const SceneLimits& limits_;
   std::vector<FieldError> errors_;
-  /// Fields present but unreadable: the core's rules that start from them are skipped.
+  /// Fields with an error of their own (or not read): the core's rules that start from
+  /// them are skipped.
   std::vector<std::string> unread_;
-  BoundaryNames boundary_names_;
+  std::optional<std::string> from_job_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -743,11 +584,11 @@ json write_contact(const ContactModel& model, bool as_override) {
   return out;
 }
 
-json write_particles(const Particles& particles) {
+json write_particles(const Particles& particles, const std::optional<std::string>& from_job) {
   if (particles.from_packing()) {
     json out = json::object();
     if (particles.from_file) out["from_file"] = *particles.from_file;
-    if (particles.from_job) out["from_job"] = *particles.from_job;
+    if (from_job) out["from_job"] = *from_job;
     if (particles.frame) out["frame"] = *particles.frame;
     return out;
   }
@@ -877,12 +718,12 @@ ParsedScene parse_scene(const std::string& text, const SceneLimits& limits) {
   return parse_scene(doc, limits);
 }
 
-nlohmann::json to_json(const Scene& scene) {
+nlohmann::json to_json(const Scene& scene, const std::optional<std::string>& from_job) {
   json protocol = json::array();
   for (const Stage& stage : scene.protocol) protocol.push_back(write_stage(stage));
   return {{"name", scene.name},
           {"seed", scene.seed},
-          {"particles", write_particles(scene.particles)},
+          {"particles", write_particles(scene.particles, from_job)},
           {"contact", write_contact(scene.contact, /*as_override=*/false)},
           {"boundary", write_boundary(scene.boundary)},
           {"protocol", std::move(protocol)},

@@ -1,6 +1,7 @@
 #include "shearcell/run/simulation_factory.h"
 
 #include <filesystem>
+#include <stdexcept>
 
 #include "shearcell/io/checkpoint_file.h"
 
@@ -22,8 +23,13 @@ Snapshot read_packing_checkpoint(const std::string& path) {
 PackingSource PackingSource::of(const Scene& scene) {
   const Particles& p = scene.particles;
   if (!p.from_file) return {};
-  if (p.frame) return {Kind::trajectory_frame, *p.from_file, *p.frame, nullptr};
-  return {Kind::checkpoint, *p.from_file, -1, nullptr};
+  return packing_file(*p.from_file, p.frame);
+}
+
+PackingSource PackingSource::packing_file(const std::string& path,
+                                          std::optional<std::int64_t> frame) {
+  if (frame) return {Kind::trajectory_frame, path, *frame, nullptr};
+  return {Kind::checkpoint, path, -1, nullptr};
 }
 
 PackingSource PackingSource::resuming(const Snapshot& checkpoint) {
@@ -42,6 +48,10 @@ std::unique_ptr<Simulation> make_simulation(const Scene& scene, const PackingSou
       return std::make_unique<Simulation>(scene, read_packing_checkpoint(source.path), false,
                                           options);
     case PackingSource::Kind::scene:
+      if (scene.particles.external_packing) {
+        throw std::invalid_argument(
+            "the scene's discs come from an external packing (from_job): pass its PackingSource");
+      }
       break;
   }
   return std::make_unique<Simulation>(scene, options);

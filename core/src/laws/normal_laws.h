@@ -9,6 +9,7 @@
 #pragma once
 
 #include <tuple>
+#include <vector>
 
 #include "laws/hertz_normal.h"
 #include "laws/linear_normal.h"
@@ -27,6 +28,8 @@ struct NormalLawList {
     static_cast<void>(((Laws::model == model ? (out = f(Laws{}), true) : false) || ...));
     return out;
   }
+  /// The registered models, in the table's order.
+  static std::vector<NormalModel> models() { return {Laws::model...}; }
 };
 
 using NormalLaws = NormalLawList<HertzNormal, LinearNormal>;

@@ -20,10 +20,11 @@ namespace shearcell::server {
 
 struct JobSpec {
   std::string id;
-  Scene scene;               ///< validated
-  std::string scene_json;    ///< the scene as submitted (stored in the trajectory)
-  std::string job_dir;       ///< trajectory.h5, checkpoint.h5 live here
-  /// particles.from_job resolved to that job's final checkpoint (with a frame: its trajectory)
+  Scene scene;             ///< validated
+  std::string scene_json;  ///< the scene as submitted (stored in the trajectory)
+  std::string job_dir;     ///< trajectory.h5, checkpoint.h5 live here
+  /// particles.from_job resolved to that job's final checkpoint (with a frame: its
+  /// trajectory); the runner passes it to run::make_simulation as the PackingSource.
   std::string packing_path;
   /// A restarted daemon continues the job from checkpoint.h5 (or from the start).
   bool resume = false;

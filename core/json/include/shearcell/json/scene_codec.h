@@ -23,7 +23,11 @@ using FieldError = shearcell::SceneError;
 using SceneLimits = shearcell::SceneLimits;
 
 struct ParsedScene {
-  std::optional<Scene> scene;      ///< set iff errors is empty
+  std::optional<Scene> scene;  ///< set iff errors is empty
+  /// particles.from_job: the packing of a service job, which only the service can find
+  /// (it passes it to run::make_simulation as a PackingSource); the scene then says
+  /// particles.external_packing. Not part of the engine's Scene.
+  std::optional<std::string> from_job;
   std::vector<FieldError> errors;  ///< every problem found, in document order
 };
 
@@ -35,8 +39,10 @@ inline ParsedScene parse_scene(const char* text, const SceneLimits& limits = {})
   return parse_scene(std::string(text), limits);
 }
 
-/// The scene with every default made explicit (what the run actually uses).
-nlohmann::json to_json(const Scene& scene);
+/// The scene with every default made explicit (what the run actually uses); from_job
+/// (ParsedScene::from_job) is written back as particles.from_job.
+nlohmann::json to_json(const Scene& scene,
+                       const std::optional<std::string>& from_job = std::nullopt);
 
 nlohmann::json to_json(const ObservableRecord& record);  ///< trajectory.md names
 nlohmann::json to_json(const Progress& progress);        ///< service.md progress object

@@ -28,12 +28,16 @@ struct PackingSource {
   const Snapshot* resume = nullptr;  ///< resume: read by the caller, who checks its scene
 
   /// The source the scene names: particles.from_file (with frame: a trajectory frame),
-  /// else its own discs.
+  /// else its own discs. A scene with particles.external_packing names none: its caller
+  /// (the service, for from_job) builds the source with packing_file.
   static PackingSource of(const Scene& scene);
+  /// A prepared packing's file: a checkpoint, or with a frame that trajectory frame.
+  static PackingSource packing_file(const std::string& path, std::optional<std::int64_t> frame);
   static PackingSource resuming(const Snapshot& checkpoint);
 };
 
-/// Throws io::IoError when a packing cannot be read. A checkpoint source naming a
+/// Throws io::IoError when a packing cannot be read, std::invalid_argument when the scene's
+/// discs come from an external packing and the source is the scene. A checkpoint source naming a
 /// trajectory takes the checkpoint beside it (<trajectory>.ckpt, the CLI's default name)
 /// when there is one: users often name the trajectory of the run they mean.
 std::unique_ptr<Simulation> make_simulation(const Scene& scene, const PackingSource& source,
