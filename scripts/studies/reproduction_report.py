@@ -335,7 +335,11 @@ def markdown(means, fit_rows):
                 f"{cell(e.get('profile_slope', (math.nan, 0, 0)), 2)}"
                 + (f" ({e['homogeneous'][0]} of {e['homogeneous'][1]})" if "homogeneous" in e else "")
                 + " |")
-        lines.append("")
+        # The prepared packing is one per seed: the same z in every row of a seed.
+        first = by_value[min(by_value)]
+        lines += ["", f"Prepared packings (end of the frictionless compression, seeds "
+                      f"{' '.join(map(str, first['seeds']))}): z = {cell(first['z_before_shear'], 2)}, "
+                      f"without rattlers {cell(first['z_before_shear_no_rattlers'], 2)}.", ""]
     lines += ["| series | points | seeds | A | B | C | χ²_red | converged |",
               "|---|---|---|---|---|---|---|---|"]
     for f in fit_rows:
