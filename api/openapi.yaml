@@ -95,11 +95,7 @@ paths:
         starts from that (succeeded) job's final checkpoint; `particles.from_file` is
         refused (it would name a server file). The job's folder is fsynced before 201.
       parameters:
-        - name: Idempotency-Key
-          in: header
-          required: false
-          description: Same key and body again answer 200 with the original job; same key with another body 422.
-          schema: {type: string, minLength: 1, maxLength: 255}
+        - $ref: "#/components/parameters/IdempotencyKey"
       requestBody:
         required: true
         content:
@@ -425,12 +421,21 @@ paths:
       tags: [sweeps]
       operationId: createSweep
       summary: One job per value and seed.
+      parameters:
+        - $ref: "#/components/parameters/IdempotencyKey"
       requestBody:
         required: true
         content:
           application/json:
             schema: {$ref: "#/components/schemas/SweepRequest"}
       responses:
+        "200":
+          description: Replay of an Idempotency-Key with the same body (no new job).
+          headers:
+            Location: {$ref: "#/components/headers/Location"}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Sweep"}
         "201":
           description: Created; every job is queued.
           headers:
@@ -504,6 +509,15 @@ components:
       in: path
       required: true
       schema: {type: string, pattern: "^s[0-9a-f]{20}$"}
+    IdempotencyKey:
+      name: Idempotency-Key
+      in: header
+      required: false
+      description: >-
+        Same key and body again answer 200 with what the first request created (also
+        after a restart); same key with another body 422 idempotency-key-reused. Jobs
+        and sweeps have separate keys.
+      schema: {type: string, minLength: 1, maxLength: 255}
   responses:
     BadRequest:
       description: "Malformed JSON (malformed-json) or an unreadable request (bad-request, invalid-request)."

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <regex>
 #include <vector>
 
@@ -282,6 +283,28 @@ void parse_tags(const nlohmann::json& tags, std::map<std::string, std::string>& 
     else
       out[k] = v.get<std::string>();
   }
+}
+
+bool read_idempotency_key(const httplib::Request& req, httplib::Response& res,
+                          const nlohmann::json& body, IdempotencyKey& out) {
+  const std::string key = req.get_header_value("Idempotency-Key");
+  if (key.size() > 255 || std::any_of(key.begin(), key.end(), [](char c) {
+        return static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e;
+      })) {
+    send_problem(res, 400, "invalid-request", "Idempotency-Key must be 1-255 printable characters");
+    return false;
+  }
+  out.key = key;
+  // FNV-1a of the body as parsed: a retry re-serialised with other spacing is the same.
+  std::uint64_t h = 1469598103934665603ULL;
+  for (char ch : body.dump()) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 1099511628211ULL;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  out.body_hash = buf;
+  return true;
 }
 
 }  // namespace shearcell::server

@@ -56,4 +56,16 @@ std::optional<Problem> authorization_problem(const httplib::Request& req, const 
 void parse_tags(const nlohmann::json& tags, std::map<std::string, std::string>& out,
                 std::vector<FieldError>& errors);
 
+/// A creating request's `Idempotency-Key` header and what identifies the body it came
+/// with: the same key with the same body is a retry (the original answered again), with
+/// another body a mistake (422). No header: an empty key.
+struct IdempotencyKey {
+  std::string key;
+  std::string body_hash;  ///< of the parsed body, stored with what the request created
+};
+/// Sends 400 invalid-request and returns false when the header is not 1-255 printable
+/// characters.
+bool read_idempotency_key(const httplib::Request& req, httplib::Response& res,
+                          const nlohmann::json& body, IdempotencyKey& out);
+
 }  // namespace shearcell::server

@@ -3,7 +3,6 @@
 #include <httplib.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -22,21 +21,9 @@ namespace {
 using httplib::Request;
 using httplib::Response;
 
-// Identifies a body for its Idempotency-Key (stored as body_hash in status.json).
-std::string fnv1a_hex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (char ch : text) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 1099511628211ULL;
-  }
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 // POST /v1/jobs takes a bare scene or {scene, tags}. Sends the problem and returns false
 // when the body or the Idempotency-Key is wrong.
-bool parse_job_request(const nlohmann::json& body, const std::string& key, Response& res,
+bool parse_job_request(const Request& req, const nlohmann::json& body, Response& res,
                        JobRequest& out) {
   out.scene = body;
   if (body.is_object() && body.contains("scene")) {
@@ -56,14 +43,10 @@ bool parse_job_request(const nlohmann::json& body, const std::string& key, Respo
       return false;
     }
   }
-  if (key.size() > 255 || std::any_of(key.begin(), key.end(), [](char c) {
-        return static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e;
-      })) {
-    send_problem(res, 400, "invalid-request", "Idempotency-Key must be 1-255 printable characters");
-    return false;
-  }
-  out.idempotency_key = key;
-  out.body_hash = fnv1a_hex(body.dump());
+  IdempotencyKey key;
+  if (!read_idempotency_key(req, res, body, key)) return false;
+  out.idempotency_key = std::move(key.key);
+  out.body_hash = std::move(key.body_hash);
   return true;
 }
 
@@ -179,8 +162,7 @@ void install_job_routes(httplib::Server& server, const RouteContext& ctx) {
                 if (!read_json_body(req, res, reader, ctx.config.max_body_bytes, "a scene", doc))
                   return;
                 JobRequest request;
-                if (!parse_job_request(doc, req.get_header_value("Idempotency-Key"), res, request))
-                  return;
+                if (!parse_job_request(req, doc, res, request)) return;
                 auto submitted = ctx.jobs.submit(std::move(request));
                 if (!submitted.ok()) return send_error(res, submitted.error());
                 const Submission& s = submitted.value();

@@ -48,7 +48,10 @@ std::set<std::string> SweepManager::recover() {
   std::set<std::string> on_disk;
   for (auto& doc : store_.load_sweeps(&on_disk)) {
     const std::string id = doc.value("id", "");
-    if (IdGenerator::valid(id, 's')) sweeps_[id] = std::move(doc);
+    if (!IdGenerator::valid(id, 's')) continue;
+    const std::string key = doc.value("idempotency_key", "");
+    if (!key.empty()) idempotency_[key] = id;
+    sweeps_[id] = std::move(doc);
   }
   return on_disk;
 }
@@ -58,7 +61,27 @@ std::size_t SweepManager::count() const {
   return sweeps_.size();
 }
 
-Result<nlohmann::json> SweepManager::create(SweepRequest request) {
+std::optional<Result<SweepCreation>> SweepManager::replay(const SweepRequest& request) const {
+  if (request.idempotency_key.empty()) return std::nullopt;
+  nlohmann::json sweep;
+  {
+    std::lock_guard lock(mutex_);
+    auto it = idempotency_.find(request.idempotency_key);
+    if (it == idempotency_.end()) return std::nullopt;
+    sweep = sweeps_.at(it->second);
+  }
+  if (sweep.value("body_hash", "") != request.body_hash) {
+    return Result<SweepCreation>(
+        ServiceError::make(ErrorKind::idempotency_key_reused,
+                           "Idempotency-Key '" + request.idempotency_key + "' was used for sweep " +
+                               sweep["id"].get<std::string>() + " with another body"));
+  }
+  return Result<SweepCreation>(SweepCreation{view(sweep), true});
+}
+
+Result<SweepCreation> SweepManager::create(SweepRequest request) {
+  // A retry is answered even when no new work is taken (draining, read-only).
+  if (auto replayed = replay(request)) return std::move(*replayed);
   if (auto error = jobs_.intake_error_now()) return *error;
 
   // Every job's scene is built and validated before any job exists: all or nothing.
@@ -87,6 +110,8 @@ Result<nlohmann::json> SweepManager::create(SweepRequest request) {
     }
   }
   std::lock_guard create_lock(create_mutex_);
+  // Again under the creation lock: the same key sent twice at once makes one sweep.
+  if (auto replayed = replay(request)) return std::move(*replayed);
   if (jobs_.free_slots() < planned.size()) {
     ServiceError error = jobs_.queue_full_error();
     error.detail = "the sweep needs " + std::to_string(planned.size()) + " queue slots, " +
@@ -104,6 +129,10 @@ Result<nlohmann::json> SweepManager::create(SweepRequest request) {
                           {"tags", request.tags},
                           {"cancel_requested", false},
                           {"jobs", nlohmann::json::array()}};
+  if (!request.idempotency_key.empty()) {
+    sweep["idempotency_key"] = request.idempotency_key;
+    sweep["body_hash"] = request.body_hash;
+  }
   // The sweep document is the commit: its jobs are queued only once it is stored, and a
   // restart drops sweep jobs that no stored sweep lists (JobManager::recover).
   std::vector<std::shared_ptr<Job>> created;
@@ -131,10 +160,11 @@ Result<nlohmann::json> SweepManager::create(SweepRequest request) {
   {
     std::lock_guard lock(mutex_);
     sweeps_[id] = sweep;
+    if (!request.idempotency_key.empty()) idempotency_[request.idempotency_key] = id;
   }
   DaemonLog::write(LogLevel::info, "sweep_created",
                    {{"sweep", id}, {"jobs", sweep["jobs"].size()}});
-  return view(sweep);
+  return SweepCreation{view(sweep), false};
 }
 
 namespace {

@@ -89,19 +89,24 @@ std::optional<ServiceError> parse_sweep_request(const nlohmann::json& body, Swee
 }  // namespace
 
 void install_sweep_routes(httplib::Server& server, const RouteContext& ctx) {
-  server.Post("/v1/sweeps", [&ctx](const Request& req, Response& res,
-                                   const httplib::ContentReader& reader) {
-    nlohmann::json doc;
-    if (!read_json_body(req, res, reader, ctx.config.max_body_bytes,
-                        "a sweep {scene, parameter, values}", doc))
-      return;
-    SweepRequest request;
-    if (auto error = parse_sweep_request(doc, request)) return send_error(res, *error);
-    auto created = ctx.sweeps.create(std::move(request));
-    if (!created.ok()) return send_error(res, created.error());
-    res.set_header("Location", "/v1/sweeps/" + created.value()["id"].get<std::string>());
-    send_json(res, 201, created.value());
-  });
+  server.Post("/v1/sweeps",
+              [&ctx](const Request& req, Response& res, const httplib::ContentReader& reader) {
+                nlohmann::json doc;
+                if (!read_json_body(req, res, reader, ctx.config.max_body_bytes,
+                                    "a sweep {scene, parameter, values}", doc))
+                  return;
+                SweepRequest request;
+                if (auto error = parse_sweep_request(doc, request)) return send_error(res, *error);
+                IdempotencyKey key;
+                if (!read_idempotency_key(req, res, doc, key)) return;
+                request.idempotency_key = std::move(key.key);
+                request.body_hash = std::move(key.body_hash);
+                auto created = ctx.sweeps.create(std::move(request));
+                if (!created.ok()) return send_error(res, created.error());
+                const SweepCreation& c = created.value();
+                res.set_header("Location", "/v1/sweeps/" + c.sweep["id"].get<std::string>());
+                send_json(res, c.replayed ? 200 : 201, c.sweep);
+              });
   server.Get(R"(/v1/sweeps/([^/]+))", [&ctx](const Request& req, Response& res) {
     auto sweep = ctx.sweeps.get(req.matches[1]);
     if (!sweep.ok()) return send_error(res, sweep.error());

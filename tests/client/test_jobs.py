@@ -166,6 +166,20 @@ def test_sweep_runs_one_job_per_value_and_seed(client: shearcell.Client) -> None
     assert again.state == sweep.state
 
 
+def test_sweep_idempotency_key_returns_the_original_sweep(client: shearcell.Client) -> None:
+    key = str(uuid.uuid4())
+    args = (small_scene(0.01), "/contact/rotation_threshold/mu_c", [0.2])
+    first = client.sweep(*args, fit=None, idempotency_key=key)
+    again = client.sweep(*args, fit=None, idempotency_key=key)
+    assert again.id == first.id
+    assert [m.job.id for m in again.members] == [m.job.id for m in first.members]
+    with pytest.raises(shearcell.InvalidScene) as reused:
+        client.sweep(small_scene(0.01), "/contact/rotation_threshold/mu_c", [0.3], fit=None,
+                     idempotency_key=key)
+    assert reused.value.status == 422 and (reused.value.type or "").endswith("/idempotency-key-reused")
+    first.wait(progress=False, timeout=120)
+
+
 def test_delete_forgets_a_finished_job(client: shearcell.Client) -> None:
     job = client.submit(small_scene(0.01))
     job.wait(progress=False, timeout=120)

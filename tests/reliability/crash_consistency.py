@@ -3,7 +3,7 @@
 
 Starts the daemon on a temporary data directory (loopback only), and in each round lets
 two client threads submit jobs (each with its own Idempotency-Key and scene name) and
-sweeps (each with its own tag) for a random time, then kills the daemon with SIGKILL
+sweeps (each with its own Idempotency-Key and tag) for a random time, then kills the daemon with SIGKILL
 and starts it again. After the last round it lets every job finish and checks the
 contract (service.md "Durability"):
 
@@ -12,12 +12,10 @@ contract (service.md "Durability"):
     (succeeded: a kill must never fail a job); a finished job's observables, log,
     events and trajectory are readable and agree with its status;
   * a sweep lists exactly its jobs, each of which exists and carries the sweep's tag;
-  * nothing unacknowledged exists or runs, except what the contract allows: a job whose
-    submission was in flight at a kill, which the client gets back by retrying with its
-    Idempotency-Key (the script retries every such submission, so in the end each job
-    request maps to exactly one job, never two), and a sweep whose request was in flight
-    at a kill (sweeps have no Idempotency-Key: a sweep stored just before the kill
-    exists unacknowledged; it is complete and findable by its tag);
+  * nothing unacknowledged exists or runs: a job or sweep whose request was in flight
+    at a kill is sent again with its Idempotency-Key after the restart (as a client
+    must), so in the end each request maps to exactly one job or sweep, never two, and
+    one stored just before the kill is the one the retry is answered with (200);
   * a submission the daemon refused (4xx/503) left nothing.
 
 usage: crash_consistency.py [--kills N] [--seed S] [--daemon PATH] [--scene PATH]
@@ -116,8 +114,9 @@ class Ledger:
         self.job_refused = set()
         self.refusals = {}      # "status type" -> count, for the report
         self.sweeps = {}        # request tag -> (sweep id, number of values)
-        self.sweeps_in_flight = set()
+        self.sweep_bodies = {}  # request tag -> (key, body) of a sweep request in flight
         self.sweeps_refused = set()
+        self.sweeps_replayed = 0  # retries answered 200 with the sweep stored before a kill
         self.counter = 0
 
     def count_refusal(self, status, raw):  # called with the lock held
@@ -140,6 +139,12 @@ def job_body(base, name):
     return scene
 
 
+def sweep_body(base, tag, rng):
+    values = [round(rng.uniform(0.003, 0.006), 4) for _ in range(rng.randrange(2, 4))]
+    return {"scene": base, "parameter": "/protocol/1/strain", "values": values,
+            "tags": {"req": tag}}
+
+
 def submit_job(port, ledger, name, key, body):
     """True when acknowledged or refused (answered), False when the answer never came."""
     try:
@@ -156,30 +161,32 @@ def submit_job(port, ledger, name, key, body):
     return True
 
 
-def submit_sweep(port, ledger, base, rng):
-    tag = ledger.next_name("sweep")
-    values = [round(rng.uniform(0.003, 0.006), 4) for _ in range(rng.randrange(2, 4))]
-    body = {"scene": base, "parameter": "/protocol/1/strain", "values": values,
-            "tags": {"req": tag}}
-    with ledger.lock:
-        ledger.sweeps_in_flight.add(tag)
+def submit_sweep(port, ledger, tag, key, body):
+    """As submit_job, for a sweep request."""
     try:
-        status, raw = request(port, "POST", "/v1/sweeps", body)
+        status, raw = request(port, "POST", "/v1/sweeps", body, {"Idempotency-Key": key})
     except OSError:
-        return  # stays in flight: the sweep may or may not exist
+        return False
     with ledger.lock:
-        ledger.sweeps_in_flight.discard(tag)
-        if status == 201:
-            ledger.sweeps[tag] = (json.loads(raw)["id"], len(values))
+        if status in (200, 201):
+            ledger.sweeps[tag] = (json.loads(raw)["id"], len(body["values"]))
+            ledger.sweeps_replayed += status == 200
         else:
             ledger.sweeps_refused.add(tag)
             ledger.count_refusal(status, raw)
+        ledger.sweep_bodies.pop(tag, None)
+    return True
 
 
 def client_loop(port, ledger, base, rng, stop, gap_s):
     while not stop.is_set():
         if rng.random() < 0.2:
-            submit_sweep(port, ledger, base, rng)
+            tag = ledger.next_name("sweep")
+            body = sweep_body(base, tag, rng)
+            with ledger.lock:
+                ledger.sweep_bodies[tag] = (f"key-{tag}", body)
+            if not submit_sweep(port, ledger, tag, f"key-{tag}", body):
+                return
             continue
         name = ledger.next_name("job")
         key = f"key-{name}"
@@ -192,11 +199,13 @@ def client_loop(port, ledger, base, rng, stop, gap_s):
 
 
 def retry_in_flight(port, ledger):
-    """The client's side of the contract: resend every unanswered job with its key."""
+    """The client's side of the contract: resend every unanswered request with its key."""
     with ledger.lock:
-        pending = list(ledger.job_bodies.items())
-    for name, (key, body) in pending:
-        while not submit_job(port, ledger, name, key, body):
+        pending = [(submit_job, name, key, body) for name, (key, body) in ledger.job_bodies.items()]
+        pending += [(submit_sweep, tag, key, body)
+                    for tag, (key, body) in ledger.sweep_bodies.items()]
+    for submit, name, key, body in pending:
+        while not submit(port, ledger, name, key, body):
             time.sleep(0.05)
 
 
@@ -239,8 +248,7 @@ def check(port, data_dir, ledger, problems):
             bad(f"sweep {sid} lists {len(ids)} jobs for {n_values} values")
         for jid in ids:
             sweep_jobs[jid] = sid
-    # Sweeps nobody was told about: only from requests in flight at a kill.
-    unacked_sweeps = {}
+    # Sweeps nobody was told about: none (every request in flight was retried).
     for j in listed.values():
         tags = j.get("tags") or {}
         tag, sid = tags.get("req"), tags.get("sweep")
@@ -251,17 +259,8 @@ def check(port, data_dir, ledger, problems):
         elif tag in ledger.sweeps:
             if ledger.sweeps[tag][0] != sid:
                 bad(f"job {j['id']} of request {tag} belongs to sweep {sid}, not the one acked")
-        elif tag in ledger.sweeps_in_flight:
-            unacked_sweeps[sid] = tag
         else:
-            bad(f"job {j['id']} of sweep {sid}: request {tag} was refused or never sent")
-    for sid in unacked_sweeps:
-        status, sweep = get_json(port, f"/v1/sweeps/{sid}")
-        if status != 200:
-            bad(f"job of sweep {sid} exists but the sweep answers {status}")
-            continue
-        for e in sweep.get("jobs", []):
-            sweep_jobs[e.get("job_id") or e.get("id")] = sid
+            bad(f"job {j['id']} of sweep {sid}: request {tag} was refused or never answered")
     for jid, sid in sweep_jobs.items():
         if jid not in listed:
             bad(f"sweep {sid} lists job {jid}, which does not exist: lost")
@@ -288,7 +287,7 @@ def check(port, data_dir, ledger, problems):
     # Every job present: consistent status and readable files.
     for jid in listed:
         check_job(port, data_dir, jid, bad)
-    return listed, unacked_sweeps
+    return listed
 
 
 def check_job(port, data_dir, jid, bad):
@@ -400,7 +399,7 @@ def main():
         retry_in_flight(daemon.port, ledger)
         if not wait_all_finished(daemon.port, args.drain_timeout_s):
             problems.append(f"jobs still unfinished after {args.drain_timeout_s} s")
-        listed, unacked_sweeps = check(daemon.port, data_dir, ledger, problems)
+        listed = check(daemon.port, data_dir, ledger, problems)
     finally:
         daemon.stop()
     elapsed = time.monotonic() - t0
@@ -408,8 +407,9 @@ def main():
     print(f"kills: {args.kills} (seed {args.seed}), {elapsed:.0f} s")
     print(f"jobs: {len(listed)} stored ({len(ledger.jobs)} acknowledged submissions, "
           f"{sweep_jobs} sweep jobs); all finished: {not any('unfinished' in p for p in problems)}")
-    print(f"sweeps: {len(ledger.sweeps)} acknowledged, {len(unacked_sweeps)} stored while their "
-          f"request was in flight at a kill (allowed), {len(ledger.sweeps_in_flight)} in flight")
+    print(f"sweeps: {len(ledger.sweeps)} acknowledged ({ledger.sweeps_replayed} of them by a "
+          f"retry's replay of a sweep stored before the kill), {len(ledger.sweep_bodies)} "
+          f"unanswered")
     print(f"refused submissions (4xx/503): {len(ledger.job_refused)} jobs, "
           f"{len(ledger.sweeps_refused)} sweeps ({ledger.refusals}); none left anything: "
           f"{not any('refused' in p for p in problems)}")

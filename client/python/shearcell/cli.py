@@ -168,6 +168,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="JSON Pointer into the scene, e.g. /contact/rotation_threshold/mu_c")
     p.add_argument("--values", required=True, nargs="+", type=_json_scalar, metavar="V")
     p.add_argument("--seeds", nargs="+", type=int, metavar="S")
+    p.add_argument("--idempotency-key", metavar="KEY",
+                   help="resubmitting with the same key returns the original sweep")
     p.add_argument("--fit", default="saturating_exponential", help="fit of the table (default %(default)s; 'none' for none)")
     p.add_argument("--wait", action="store_true", help="wait for every job, then print the table and fit")
     p.add_argument("--json", action="store_true", help="print the sweep document as JSON")
@@ -429,7 +431,8 @@ def _print_sweep_table(doc: Mapping[str, Any]) -> None:
 def cmd_sweep(args: argparse.Namespace) -> int:
     client = _client(args)
     fit = None if args.fit in ("", "none") else args.fit
-    sweep = client.sweep(args.scene, args.parameter, args.values, seeds=args.seeds, fit=fit)
+    sweep = client.sweep(args.scene, args.parameter, args.values, seeds=args.seeds, fit=fit,
+                         idempotency_key=args.idempotency_key)
     if not args.wait:
         if args.json:
             _print_json(sweep.document)

@@ -131,10 +131,13 @@ class Client:
     def sweep(self, base_scene: SceneLike, parameter: str, values: Sequence[Any],
               seeds: Optional[Iterable[int]] = None,
               fit: Optional[str] = "saturating_exponential",
-              tags: Optional[Mapping[str, Any]] = None) -> Sweep:
+              tags: Optional[Mapping[str, Any]] = None,
+              idempotency_key: Optional[str] = None) -> Sweep:
         """Submit a sweep: one job per value of the JSON Pointer ``parameter`` and seed.
 
-        ``fit=None`` asks for no fit; ``tags`` are given to every job of the sweep.
+        ``fit=None`` asks for no fit; ``tags`` are given to every job of the sweep. A
+        repeated ``idempotency_key`` with the same request returns the original sweep
+        (no new jobs), so a request retried after a lost answer is safe.
         """
         scene, _ = load_scene(base_scene)
         body: Dict[str, Any] = {"scene": scene, "parameter": parameter, "values": list(values)}
@@ -143,7 +146,8 @@ class Client:
         body["fit"] = fit or "none"
         if tags:
             body["tags"] = {str(k): str(v) for k, v in tags.items()}
-        doc = self.transport.json("POST", "/v1/sweeps", body=body)
+        headers = {"Idempotency-Key": idempotency_key} if idempotency_key else None
+        doc = self.transport.json("POST", "/v1/sweeps", body=body, headers=headers)
         if not isinstance(doc, dict) or not doc.get("id"):
             raise ProtocolError(f"expected a sweep object with an id, got {str(doc)[:200]}")
         return Sweep(self.transport, str(doc["id"]), doc)

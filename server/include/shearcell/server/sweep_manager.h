@@ -27,6 +27,13 @@ struct SweepRequest {
   std::vector<std::optional<std::uint64_t>> seed_list{std::nullopt};  ///< one job per seed
   std::string fit = "none";
   std::map<std::string, std::string> tags;
+  std::string idempotency_key;  ///< empty: none
+  std::string body_hash;        ///< identifies the body for the idempotency key
+};
+
+struct SweepCreation {
+  nlohmann::json sweep;   ///< the sweep's view
+  bool replayed = false;  ///< the idempotency key's earlier sweep, not a new one
 };
 
 struct SweepCancellation {
@@ -39,8 +46,10 @@ class SweepManager {
   SweepManager(JobManager& jobs, JobStore& store) : jobs_(jobs), store_(store) {}
   /// Loads the stored sweeps; returns the id of every sweep file (readable or not).
   std::set<std::string> recover();
-  /// Every job's scene is built and checked before any job exists: all or nothing.
-  Result<nlohmann::json> create(SweepRequest request);
+  /// Every job's scene is built and checked before any job exists: all or nothing. A
+  /// request with the Idempotency-Key of a stored sweep gets that sweep back (same body)
+  /// or idempotency_key_reused (another body), as a job submission does.
+  Result<SweepCreation> create(SweepRequest request);
   Result<nlohmann::json> get(const std::string& id) const;
   Result<SweepCancellation> cancel(const std::string& id);
   std::size_t count() const;
@@ -49,11 +58,14 @@ class SweepManager {
 
  private:
   nlohmann::json view(const nlohmann::json& sweep) const;
+  /// The answer to a request whose key names a stored sweep; nothing for a new key.
+  std::optional<Result<SweepCreation>> replay(const SweepRequest& request) const;
 
   JobManager& jobs_;
   JobStore& store_;
   mutable std::mutex mutex_;
   std::map<std::string, nlohmann::json> sweeps_;
+  std::map<std::string, std::string> idempotency_;  ///< key -> sweep id (guarded by mutex_)
   std::mutex create_mutex_;  ///< capacity check and creation of a sweep's jobs together
 };
 
