@@ -942,4 +942,5 @@ x-problem-types:
   storage-unavailable: {status: 503, title: The job store cannot be written}
   read-only: {status: 503, title: The service is in read-only degraded mode}
   too-many-connections: {status: 503, title: Too many connections from one address}
+  request-timeout: {status: 408, title: The request did not arrive in time}
   internal: {status: 500, title: Internal error}

@@ -3,17 +3,28 @@
 # ASan+UBSan (build-asan/, without the server), and the server suite under TSan
 # (build-tsan/). Any report fails the run: UBSan halts on the first error, ASan and TSan
 # exit non-zero. Suppressions, each with its reason: tests/sanitizers/*.supp.
-# BUILD_ROOT (default .) holds the two build dirs; prints each step's seconds.
+# BUILD_ROOT (default .) holds the two build dirs; prints each step's wall seconds and
+# CPU seconds (user + system of its processes): on a shared machine the wall time is the
+# scheduler's, the CPU time over the cores is what a machine of its own would take.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=${BUILD_ROOT:-.}
 jobs=$(nproc)
 supp=$PWD/tests/sanitizers
+cpu_file=$(mktemp)
+trap 'rm -f "$cpu_file"' EXIT
+children_cpu_s() {  # the CPU seconds of this shell's finished children, from `times`
+  awk 'NR == 2 { s = 0; for (i = 1; i <= NF; ++i) { split($i, a, "m"); sub(/s$/, "", a[2]);
+       s += a[1] * 60 + a[2] } printf "%.0f", s }' "$cpu_file"
+}
 step() {  # step NAME COMMAND...: runs and times one step
-  local name=$1 t0=$SECONDS
+  local name=$1 t0=$SECONDS c0
   shift
+  times >"$cpu_file"  # a builtin in this shell: a subshell would count none of them
+  c0=$(children_cpu_s)
   "$@"
-  echo "sanitizers: $name took $((SECONDS - t0)) s"
+  times >"$cpu_file"
+  echo "sanitizers: $name took $((SECONDS - t0)) s, $(($(children_cpu_s) - c0)) CPU s"
 }
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"

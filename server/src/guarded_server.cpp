@@ -17,6 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Set by the stream of the request a pooled thread serves when its body came too late.
+thread_local bool t_body_deadline_passed = false;
+
 int millis(time_t sec, time_t usec) {
   return static_cast<int>(sec * 1000 + usec / 1000);
 }
@@ -47,23 +50,27 @@ std::string peer_address(socket_t sock, int* port = nullptr) {
 }
 
 // A socket stream that first hands out the bytes the gate already read (the request's
-// headers, and whatever followed them), then reads the socket with the read timeout.
+// headers, and whatever followed them), then reads the socket with the read timeout, and
+// nothing after the read deadline (the request's body deadline).
 class BufferedStream : public httplib::Stream {
  public:
-  BufferedStream(socket_t sock, std::string buffered, int read_ms, int write_ms)
-      : sock_(sock), buffer_(std::move(buffered)), read_ms_(read_ms), write_ms_(write_ms) {}
+  BufferedStream(socket_t sock, std::string buffered, int read_ms, int write_ms,
+                 Clock::time_point read_deadline)
+      : sock_(sock),
+        buffer_(std::move(buffered)),
+        read_ms_(read_ms),
+        write_ms_(write_ms),
+        read_deadline_(read_deadline) {}
 
   /// What was read from the socket but not consumed (a pipelined next request).
   std::string take_unread() { return buffer_.substr(begin_); }
 
-  bool is_readable() const override {
-    return begin_ < buffer_.size() || wait_for(sock_, POLLIN, read_ms_);
-  }
+  bool is_readable() const override { return begin_ < buffer_.size() || wait_readable(); }
   bool is_writable() const override { return wait_for(sock_, POLLOUT, write_ms_); }
 
   ssize_t read(char* ptr, size_t size) override {
     if (begin_ == buffer_.size()) {
-      if (!wait_for(sock_, POLLIN, read_ms_)) return -1;
+      if (!wait_readable()) return -1;
       char chunk[4096];
       ssize_t n;
       do {
@@ -100,10 +107,22 @@ class BufferedStream : public httplib::Stream {
   socket_t socket() const override { return sock_; }
 
  private:
+  // Waits for bytes up to the read timeout, and never past the read deadline.
+  bool wait_readable() const {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(read_deadline_ - Clock::now())
+            .count();
+    if (left > 0 && wait_for(sock_, POLLIN, static_cast<int>(std::min<long long>(left, read_ms_))))
+      return true;
+    if (Clock::now() >= read_deadline_) t_body_deadline_passed = true;
+    return false;
+  }
+
   socket_t sock_;
   std::string buffer_;
   size_t begin_ = 0;
   int read_ms_, write_ms_;
+  Clock::time_point read_deadline_;
 };
 
 bool headers_complete(const std::string& buffer) {
@@ -188,6 +207,10 @@ void GuardedServer::after_bind() {
   new_task_queue = [this, make_pool] { return new GatedPool(*this, make_pool()); };
 }
 
+bool GuardedServer::body_deadline_passed() {
+  return t_body_deadline_passed;
+}
+
 long GuardedServer::refused_connections() const {
   std::lock_guard lock(mutex_);
   return refused_;
@@ -234,13 +257,18 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
 
 // One request on a pooled thread, its headers already read; then back to the gate.
 void GuardedServer::serve(const std::shared_ptr<Connection>& c) {
+  t_body_deadline_passed = false;
   BufferedStream stream(c->sock, std::move(c->buffer),
                         millis(read_timeout_sec_, read_timeout_usec_),
-                        millis(write_timeout_sec_, write_timeout_usec_));
+                        millis(write_timeout_sec_, write_timeout_usec_),
+                        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(limits_.body_timeout_s)));
   bool closed = false;
   const bool ok = process_request(stream, c->requests_left == 1, closed, nullptr);
   --c->requests_left;
-  if (!ok || closed || c->requests_left == 0 || svr_sock_ == INVALID_SOCKET) {
+  // A body cut at its deadline leaves the connection out of step with its requests.
+  if (!ok || closed || c->requests_left == 0 || svr_sock_ == INVALID_SOCKET ||
+      t_body_deadline_passed) {
     finish(*c);
     return;
   }

@@ -2,6 +2,8 @@
 
 #include <httplib.h>
 
+#include "shearcell/server/guarded_server.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -179,6 +181,13 @@ bool read_json_body(const Request& req, Response& res, const httplib::ContentRea
     p.limit = std::make_pair(std::string("max_body_bytes"), nlohmann::json(max_bytes));
     res.set_header("Connection", "close");
     p.send(res);
+    return false;
+  }
+  if (!ok && GuardedServer::body_deadline_passed()) {
+    res.set_header("Connection", "close");
+    send_problem(res, 408, "request-timeout",
+                 "the body did not arrive within --body-timeout-s of the request's headers; "
+                 "send the whole body at once");
     return false;
   }
   if (!ok) {

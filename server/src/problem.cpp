@@ -36,6 +36,7 @@ std::string problem_title(const std::string& slug) {
       {"storage-unavailable", "The job store cannot be written"},
       {"read-only", "The service is in read-only degraded mode"},
       {"too-many-connections", "Too many connections from one address"},
+      {"request-timeout", "The request did not arrive in time"},
       {"internal", "Internal error"},
       {"bad-request", "Bad request"},
   };

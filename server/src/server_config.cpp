@@ -47,7 +47,8 @@ std::string usage_text() {
          "                  [--retain-days D] [--max-disk BYTES] [--heartbeat-s S]\n"
          "                  [--max-scene-steps N (1e9)] [--max-output-bytes B (1e10)]\n"
          "                  [--max-job-seconds S (604800; 0 = none)]\n"
-         "                  [--header-timeout-s S (5)] [--max-connections-per-client N (8)]\n"
+         "                  [--header-timeout-s S (5)] [--body-timeout-s S (10)]\n"
+         "                  [--max-connections-per-client N (8)]\n"
          "                  [--log-level debug|info|warn|error] [--web-dir DIR]\n"
          "                  [--executor local|slurm] [--shared-dir DIR] [--slurm-partition P]\n"
          "                  [--slurm-account A] [--slurm-time-limit T] [--slurm-poll-s S]\n"
@@ -129,6 +130,10 @@ ParsedCommandLine parse_command_line(const std::vector<std::string>& args,
       {"--header-timeout-s", Setter([&](const std::string& v) {
          return parse_double(v, c.header_timeout_s) && c.header_timeout_s >= 0.1 &&
                 c.header_timeout_s <= 300;
+       })},
+      {"--body-timeout-s", Setter([&](const std::string& v) {
+         return parse_double(v, c.body_timeout_s) && c.body_timeout_s >= 0.1 &&
+                c.body_timeout_s <= 3600;
        })},
       {"--max-connections-per-client", positive_int(c.max_connections_per_client, 1)},
       {"--max-job-seconds", Setter([&](const std::string& v) {

@@ -93,6 +93,7 @@ bool Service::start(std::string& error) {
   });
   ConnectionLimits limits;
   limits.header_timeout_s = config_.header_timeout_s;
+  limits.body_timeout_s = config_.body_timeout_s;
   limits.max_connections_per_client = config_.max_connections_per_client;
   auto guarded = std::make_unique<GuardedServer>(limits);
   GuardedServer& server = *guarded;

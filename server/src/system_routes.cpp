@@ -71,6 +71,7 @@ void install_system_routes(httplib::Server& server, const RouteContext& ctx) {
                  {"max_streams", ctx.config.max_streams},
                  {"http_threads", ctx.config.http_threads},
                  {"header_timeout_s", ctx.config.header_timeout_s},
+                 {"body_timeout_s", ctx.config.body_timeout_s},
                  {"max_connections_per_client", ctx.config.max_connections_per_client},
                  {"max_wait_s", ctx.config.max_wait_s},
                  {"heartbeat_s", ctx.config.heartbeat_s},

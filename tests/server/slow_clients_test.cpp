@@ -1,12 +1,14 @@
 // Many slow clients and bursts of connections against the real daemon (issue 14): clients
 // from many loopback addresses that dribble their headers must not hold the HTTP threads,
-// and a burst of 200 concurrent submissions must be answered, none reset.
+// a body dribbled byte by byte is cut at the body deadline, and a burst of 200 concurrent
+// submissions must be answered, none reset.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <barrier>
 
@@ -78,6 +80,72 @@ TEST_F(SlowClients, SixtyFourSlowClientsFromSixteenAddressesDoNotDelayStatus) {
   std::this_thread::sleep_for(std::chrono::milliseconds(5500));
   const int closed = close_and_count_closed_by_server(slow);
   EXPECT_EQ(closed, 64);
+}
+
+// Two clients (every HTTP thread) send complete headers, then their bodies one byte every
+// 100 ms, each byte well within the 10 s read timeout: before the body deadline each held
+// its thread until the whole declared body came (100 s here). Now both are answered 408
+// request-timeout at the 1 s body deadline and closed, and a body that comes in two parts
+// within the deadline is still taken.
+TEST_F(SlowClients, ABodySentByteByByteIsCutAtTheBodyDeadline) {
+  config.http_threads = 2;
+  config.body_timeout_s = 1;
+  start();
+  const std::string headers =
+      "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+      "Content-Length: 1000\r\n\r\n";
+  std::vector<int> fds;
+  for (const char* source : {"127.0.0.2", "127.0.0.3"}) {
+    const int fd = connect_from(source, service->port());
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::send(fd, headers.data(), headers.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(headers.size()));
+    fds.push_back(fd);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> answers(fds.size());
+  std::vector<double> answered_at(fds.size(), -1);
+  std::vector<bool> closed(fds.size(), false);
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(6) &&
+         std::find(closed.begin(), closed.end(), false) != closed.end()) {
+    for (std::size_t i = 0; i < fds.size(); ++i) {
+      if (closed[i]) continue;
+      char buf[2048];
+      ssize_t n;
+      while ((n = ::recv(fds[i], buf, sizeof buf, MSG_DONTWAIT)) > 0) {
+        if (answered_at[i] < 0)
+          answered_at[i] =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        answers[i].append(buf, static_cast<std::size_t>(n));
+      }
+      if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK)) closed[i] = true;
+      // The body's next byte, until an answer begins.
+      if (!closed[i] && answered_at[i] < 0) ::send(fds[i], " ", 1, MSG_NOSIGNAL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (std::size_t i = 0; i < fds.size(); ++i) {
+    ::close(fds[i]);
+    EXPECT_EQ(answers[i].rfind("HTTP/1.1 408", 0), 0u) << "client " << i << ": " << answers[i];
+    EXPECT_NE(answers[i].find("/v1/problems/request-timeout"), std::string::npos) << answers[i];
+    EXPECT_GE(answered_at[i], 0.8) << "answered before the deadline";
+    EXPECT_LT(answered_at[i], 3.0) << "the body deadline is 1 s";
+    EXPECT_TRUE(closed[i]) << "the connection is closed after the 408";
+  }
+  // A body in two parts, 300 ms apart, within the deadline: the job is created.
+  const std::string scene = load_scene().dump();
+  const int fd = connect_from("127.0.0.4", service->port());
+  ASSERT_GE(fd, 0);
+  const std::string head =
+      "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+      "Content-Type: application/json\r\nContent-Length: " +
+      std::to_string(scene.size()) + "\r\n\r\n" + scene.substr(0, scene.size() / 2);
+  ASSERT_EQ(::send(fd, head.data(), head.size(), MSG_NOSIGNAL), static_cast<ssize_t>(head.size()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string rest = scene.substr(scene.size() / 2);
+  EXPECT_EQ(exchange(fd, rest), 201);
+  ::close(fd);
+  EXPECT_EQ(get_json("/v1/service-info")["limits"]["body_timeout_s"], 1.0);
 }
 
 // 200 clients (25 addresses x 8, the per-address cap) connect at the same moment and each

@@ -8,6 +8,9 @@
 //    hold none, however many they are;
 //  - a deadline for a request's headers (from its first byte), and the keep-alive rules
 //    of the library (5 s idle, 100 requests), both enforced by the gate;
+//  - a deadline for a request's body (from its complete headers): the library's read
+//    timeout is per read, so a body sent one byte every few seconds held a pooled thread
+//    for as long as the client liked;
 //  - a cap on the connections of one client address, and a listen backlog that absorbs
 //    bursts (the library's is 5).
 // Each request then goes to the library's own parser and router (Server::process_request).
@@ -26,6 +29,7 @@ namespace shearcell::server {
 
 struct ConnectionLimits {
   double header_timeout_s = 5;  ///< from the first byte of a request to its blank line
+  double body_timeout_s = 10;   ///< from a request's complete headers to the end of its body
   int max_connections_per_client = 8;
   int listen_backlog = 1024;
   std::size_t max_header_bytes = std::size_t{64} * 1024;  ///< beyond: 431, closed
@@ -41,6 +45,9 @@ class GuardedServer : public httplib::Server {
   int bind_any_port(const std::string& host);
   /// Connections refused so far because their address held the cap.
   long refused_connections() const;
+  /// On a pooled thread: the request being served missed its body deadline (a route that
+  /// read its body in vain answers 408; the connection is closed after the answer).
+  static bool body_deadline_passed();
 
   struct Connection;  // a client connection between the gate and the pool
 

@@ -45,6 +45,7 @@ struct ServerConfig {
   /// A request's headers must arrive within this (slow clients lose their thread), and
   /// one client address holds at most this many connections (GuardedServer).
   double header_timeout_s = 5;
+  double body_timeout_s = 10;  ///< from a request's complete headers to the end of its body
   int max_connections_per_client = 8;
   double retain_days = 0;      ///< 0 = keep finished jobs until deleted
   std::uint64_t max_disk = 0;  ///< bytes; 0 = unbounded
