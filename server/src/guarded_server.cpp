@@ -107,15 +107,20 @@ class BufferedStream : public httplib::Stream {
   socket_t socket() const override { return sock_; }
 
  private:
-  // Waits for bytes up to the read timeout, and never past the read deadline.
+  // Waits for bytes up to the read timeout, and never past the read deadline. poll()
+  // takes whole milliseconds: it is polled again until the deadline has really passed.
   bool wait_readable() const {
-    const auto left =
-        std::chrono::duration_cast<std::chrono::milliseconds>(read_deadline_ - Clock::now())
-            .count();
-    if (left > 0 && wait_for(sock_, POLLIN, static_cast<int>(std::min<long long>(left, read_ms_))))
-      return true;
-    if (Clock::now() >= read_deadline_) t_body_deadline_passed = true;
-    return false;
+    for (;;) {
+      const auto now = Clock::now();
+      if (now >= read_deadline_) {
+        t_body_deadline_passed = true;
+        return false;
+      }
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(read_deadline_ - now).count();
+      if (wait_for(sock_, POLLIN, static_cast<int>(std::min<long long>(left, read_ms_))))
+        return true;
+      if (left > read_ms_) return false;  // the read timeout came first
+    }
   }
 
   socket_t sock_;
