@@ -81,8 +81,11 @@ TEST_F(Streams, NdjsonFollowsLiveUntilEnd) {
 TEST_F(Streams, QuietStreamsSendHeartbeats) {
   start();
   // One worker: the second job stays queued, so its streams see one event and then only
-  // heartbeats (every 0.3 s here).
-  const std::string blocker = submit(long_scene());
+  // heartbeats (every 0.3 s here). The blocker must outlast both follows by far on a quiet
+  // machine (long_scene's strain 3 took ~3 s once the force pass got faster).
+  json blocking = long_scene();
+  blocking["protocol"][1]["strain"] = 30.0;
+  const std::string blocker = submit(blocking);
   const std::string id = submit(load_scene());
   const auto follow = [&](const httplib::Headers& headers) {
     std::string received;
