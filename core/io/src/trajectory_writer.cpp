@@ -261,8 +261,8 @@ void TrajectoryWriter::Impl::create_layout(const TrajectoryHeader& h) {
     H5Handle g = top.create_group("observables");
     H5Location og(g.get(), ctx);
     // unit: kDimensionless writes no unit attribute.
-    auto element = [&](const std::string& name, std::vector<hsize_t> row, hid_t type, hsize_t chunk,
-                       const char* unit) {
+    auto element = [&](const std::string& name, const std::vector<hsize_t>& row, hid_t type,
+                       hsize_t chunk, const char* unit) {
       H5Handle eg = og.create_group(name);
       H5Location el(eg.get(), ctx);
       if (!obs_step.valid()) {
@@ -332,11 +332,16 @@ void TrajectoryWriter::Impl::open_layout() {
   const auto scalars = scalar_names();
   obs_step = ExtendableDataset::open(root, o + "/" + scalars.front() + "/step", ctx);
   obs_time = ExtendableDataset::open(root, o + "/" + scalars.front() + "/time", ctx);
+  const auto value_path = [&o](const std::string& name) {
+    std::string path = o;
+    path.append("/").append(name).append("/value");
+    return path;
+  };
   for (const auto& name : scalars) {
-    obs_scalars.emplace_back(name, ExtendableDataset::open(root, o + "/" + name + "/value", ctx));
+    obs_scalars.emplace_back(name, ExtendableDataset::open(root, value_path(name), ctx));
   }
   for (const auto& name : tensor_names()) {
-    obs_tensors.emplace_back(name, ExtendableDataset::open(root, o + "/" + name + "/value", ctx));
+    obs_tensors.emplace_back(name, ExtendableDataset::open(root, value_path(name), ctx));
   }
   obs_stage = ExtendableDataset::open(root, o + "/stage_index/value", ctx);
 }
