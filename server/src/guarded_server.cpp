@@ -19,6 +19,8 @@ using Clock = std::chrono::steady_clock;
 
 // Set by the stream of the request a pooled thread serves when its body came too late.
 thread_local bool t_body_deadline_passed = false;
+// How long a connection whose body was cut is read and dropped before it is closed.
+constexpr std::chrono::milliseconds kLingerAfterCutBody{1000};
 
 int millis(time_t sec, time_t usec) {
   return static_cast<int>(sec * 1000 + usec / 1000);
@@ -51,16 +53,18 @@ std::string peer_address(socket_t sock, int* port = nullptr) {
 
 // A socket stream that first hands out the bytes the gate already read (the request's
 // headers, and whatever followed them), then reads the socket with the read timeout, and
-// nothing after the read deadline (the request's body deadline).
+// nothing after the body deadline: body_timeout_s after the headers, plus 1 s per
+// min_body_rate bytes received since.
 class BufferedStream : public httplib::Stream {
  public:
   BufferedStream(socket_t sock, std::string buffered, int read_ms, int write_ms,
-                 Clock::time_point read_deadline)
+                 const ConnectionLimits& limits)
       : sock_(sock),
         buffer_(std::move(buffered)),
         read_ms_(read_ms),
         write_ms_(write_ms),
-        read_deadline_(read_deadline) {}
+        start_(Clock::now()),
+        limits_(limits) {}
 
   /// What was read from the socket but not consumed (a pipelined next request).
   std::string take_unread() { return buffer_.substr(begin_); }
@@ -77,6 +81,7 @@ class BufferedStream : public httplib::Stream {
         n = ::recv(sock_, chunk, sizeof chunk, 0);
       } while (n < 0 && errno == EINTR);
       if (n <= 0) return n;
+      received_ += static_cast<double>(n);
       buffer_.assign(chunk, static_cast<size_t>(n));
       begin_ = 0;
     }
@@ -110,13 +115,16 @@ class BufferedStream : public httplib::Stream {
   // Waits for bytes up to the read timeout, and never past the read deadline. poll()
   // takes whole milliseconds: it is polled again until the deadline has really passed.
   bool wait_readable() const {
+    const auto deadline =
+        start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                     limits_.body_timeout_s + received_ / limits_.min_body_rate));
     for (;;) {
       const auto now = Clock::now();
-      if (now >= read_deadline_) {
+      if (now >= deadline) {
         t_body_deadline_passed = true;
         return false;
       }
-      const auto left = std::chrono::ceil<std::chrono::milliseconds>(read_deadline_ - now).count();
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - now).count();
       if (wait_for(sock_, POLLIN, static_cast<int>(std::min<long long>(left, read_ms_))))
         return true;
       if (left > read_ms_) return false;  // the read timeout came first
@@ -127,7 +135,9 @@ class BufferedStream : public httplib::Stream {
   std::string buffer_;
   size_t begin_ = 0;
   int read_ms_, write_ms_;
-  Clock::time_point read_deadline_;
+  Clock::time_point start_;
+  const ConnectionLimits& limits_;
+  double received_ = 0;  ///< bytes read from the socket by this stream
 };
 
 bool headers_complete(const std::string& buffer) {
@@ -233,11 +243,24 @@ bool GuardedServer::admit(const std::string& address) {
   return true;
 }
 
-void GuardedServer::finish(Connection& c) {
+void GuardedServer::finish(Connection& c, std::chrono::milliseconds linger) {
   {
     std::lock_guard lock(mutex_);
     auto it = open_by_address_.find(c.address);
     if (it != open_by_address_.end() && --it->second <= 0) open_by_address_.erase(it);
+  }
+  if (linger.count() > 0) {
+    // Closing with unread bytes makes the kernel send a reset, and a client still sending
+    // its body would lose the answer in it: end our side, then read and drop what the
+    // client still sends, for a bounded time.
+    ::shutdown(c.sock, SHUT_WR);
+    const auto until = Clock::now() + linger;
+    char sink[4096];
+    while (Clock::now() < until) {
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now());
+      if (!wait_for(c.sock, POLLIN, static_cast<int>(left.count()))) break;
+      if (::recv(c.sock, sink, sizeof sink, 0) <= 0) break;
+    }
   }
   ::shutdown(c.sock, SHUT_RDWR);
   ::close(c.sock);
@@ -265,15 +288,16 @@ void GuardedServer::serve(const std::shared_ptr<Connection>& c) {
   t_body_deadline_passed = false;
   BufferedStream stream(c->sock, std::move(c->buffer),
                         millis(read_timeout_sec_, read_timeout_usec_),
-                        millis(write_timeout_sec_, write_timeout_usec_),
-                        Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(limits_.body_timeout_s)));
+                        millis(write_timeout_sec_, write_timeout_usec_), limits_);
   bool closed = false;
   const bool ok = process_request(stream, c->requests_left == 1, closed, nullptr);
   --c->requests_left;
   // A body cut at its deadline leaves the connection out of step with its requests.
-  if (!ok || closed || c->requests_left == 0 || svr_sock_ == INVALID_SOCKET ||
-      t_body_deadline_passed) {
+  if (t_body_deadline_passed) {
+    finish(*c, kLingerAfterCutBody);
+    return;
+  }
+  if (!ok || closed || c->requests_left == 0 || svr_sock_ == INVALID_SOCKET) {
     finish(*c);
     return;
   }

@@ -186,8 +186,10 @@ bool read_json_body(const Request& req, Response& res, const httplib::ContentRea
   if (!ok && GuardedServer::body_deadline_passed()) {
     res.set_header("Connection", "close");
     send_problem(res, 408, "request-timeout",
-                 "the body did not arrive within --body-timeout-s of the request's headers; "
-                 "send the whole body at once");
+                 "the body stopped arriving (" + std::to_string(body.size()) +
+                     " bytes received): it must come within --body-timeout-s of the headers, "
+                     "plus 1 s per 64 KiB received; send it without pauses, or ask the "
+                     "operator to raise --body-timeout-s");
     return false;
   }
   if (!ok) {

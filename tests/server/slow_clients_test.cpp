@@ -119,8 +119,9 @@ TEST_F(SlowClients, ABodySentByteByByteIsCutAtTheBodyDeadline) {
         answers[i].append(buf, static_cast<std::size_t>(n));
       }
       if (n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK)) closed[i] = true;
-      // The body's next byte, until an answer begins.
-      if (!closed[i] && answered_at[i] < 0) ::send(fds[i], " ", 1, MSG_NOSIGNAL);
+      // The body's next byte, also after the answer began (a client that writes its body
+      // before it reads): the answer must not be lost to a reset.
+      if (!closed[i]) ::send(fds[i], " ", 1, MSG_NOSIGNAL);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
@@ -146,6 +147,29 @@ TEST_F(SlowClients, ABodySentByteByByteIsCutAtTheBodyDeadline) {
   EXPECT_EQ(exchange(fd, rest), 201);
   ::close(fd);
   EXPECT_EQ(get_json("/v1/service-info")["limits"]["body_timeout_s"], 1.0);
+
+  // A large body on a slow but steady link: 600 KB at 200 KB/s takes 3 s, three times the
+  // body timeout, and keeps its time (1 s more per 64 KiB received).
+  std::string padded = scene;
+  padded.insert(padded.size() - 1, std::string(600 * 1024 - scene.size(), ' '));
+  const int slow = connect_from("127.0.0.5", service->port());
+  ASSERT_GE(slow, 0);
+  const std::string slow_head =
+      "POST /v1/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+      "Content-Type: application/json\r\nContent-Length: " +
+      std::to_string(padded.size()) + "\r\n\r\n";
+  ASSERT_EQ(::send(slow, slow_head.data(), slow_head.size(), MSG_NOSIGNAL),
+            static_cast<ssize_t>(slow_head.size()));
+  constexpr std::size_t kChunk = 20 * 1024;
+  std::size_t sent = 0;
+  for (; sent + kChunk < padded.size(); sent += kChunk) {
+    ASSERT_EQ(::send(slow, padded.data() + sent, kChunk, MSG_NOSIGNAL),
+              static_cast<ssize_t>(kChunk));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const std::string last = padded.substr(sent);
+  EXPECT_EQ(exchange(slow, last), 201);
+  ::close(slow);
 }
 
 // 200 clients (25 addresses x 8, the per-address cap) connect at the same moment and each

@@ -18,6 +18,7 @@
 
 #include <httplib.h>
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -30,6 +31,9 @@ namespace shearcell::server {
 struct ConnectionLimits {
   double header_timeout_s = 5;  ///< from the first byte of a request to its blank line
   double body_timeout_s = 10;   ///< from a request's complete headers to the end of its body
+  /// Plus 1 s for each this many bytes received: a large body on a slow link keeps its
+  /// time, a sender that dribbles does not.
+  double min_body_rate = 64.0 * 1024;
   int max_connections_per_client = 8;
   int listen_backlog = 1024;
   std::size_t max_header_bytes = std::size_t{64} * 1024;  ///< beyond: 431, closed
@@ -56,7 +60,8 @@ class GuardedServer : public httplib::Server {
   bool process_and_close_socket(socket_t sock) override;
   void after_bind();
   bool admit(const std::string& address);
-  void finish(Connection& c);
+  /// Closes a connection; with linger, first drains what the client still sends.
+  void finish(Connection& c, std::chrono::milliseconds linger = {});
   void serve(const std::shared_ptr<Connection>& c);
   void park(std::shared_ptr<Connection> c);
   void start_gate(httplib::TaskQueue* pool);
