@@ -113,10 +113,16 @@ class SceneChecker {
   }
 
  private:
-  /// A premise the caller could not read: `pointer` is at or under an unread field.
+  /// Whether `inner` is `outer` or a field under it.
+  static bool within(std::string_view inner, std::string_view outer) {
+    return inner.starts_with(outer) && (inner.size() == outer.size() || inner[outer.size()] == '/');
+  }
+  /// A premise the caller could not read whole: `pointer` is at or under an unread field,
+  /// or an unread field is under it (a rule on an object whose field failed to parse would
+  /// judge that field's default, not what the user wrote).
   bool unread(std::string_view pointer) const {
     return std::any_of(unread_.begin(), unread_.end(), [&](const std::string& u) {
-      return pointer.starts_with(u) && (pointer.size() == u.size() || pointer[u.size()] == '/');
+      return within(pointer, u) || within(u, pointer);
     });
   }
   bool readable(std::initializer_list<std::string_view> premises) const {
@@ -280,7 +286,10 @@ class SceneChecker {
         add(at, "a '" + kind + "' stage needs " + to_string(a) + " or " + to_string(c));
       }
     };
-    const bool has_end = s.until.kinetic_energy_per_disc || s.until.pressure_tolerance;
+    // critical_state counts as an end here: outside a shear stage check_until refuses it
+    // by name, and one error is enough.
+    const bool has_end =
+        s.until.kinetic_energy_per_disc || s.until.pressure_tolerance || s.until.critical_state;
     using enum StageField;
     switch (s.kind) {
       case StageKind::compress: {

@@ -57,6 +57,49 @@ TEST(SceneDocument, MissingBlocksAreRequired) {
   EXPECT_TRUE(has_error(errors, "/protocol", "required"));
 }
 
+TEST(SceneDocument, OneBadLeafIsOneError) {
+  // A rule on an object whose field failed to parse must not judge that field's default:
+  // radius.min -1 used to add "max must be >= min (0.25)", an unreadable until "a compress
+  // stage needs an end".
+  const std::vector<std::pair<std::string, json>> leaves = {
+      {"/particles/radius/min", -1},
+      {"/particles/radius/max", "big"},
+      {"/protocol/0/until/kinetic_energy_per_disc", -1},
+      {"/protocol/1/strain", -2},
+      {"/boundary/confining_pressure", -1},
+      {"/contact/normal/stiffness", "stiff"},
+      {"/contact/tangential/mu_static", -0.4},
+  };
+  for (const auto& [pointer, value] : leaves) {
+    json doc = walls_scene();
+    ASSERT_TRUE(doc.contains(json::json_pointer(pointer))) << pointer;
+    doc[json::json_pointer(pointer)] = value;
+    const auto errors = errors_of(doc);
+    ASSERT_EQ(errors.size(), 1u) << pointer << ": " << describe(errors);
+    EXPECT_EQ(errors[0].pointer, pointer) << describe(errors);
+  }
+  // max 0.2 is fine for the min the user meant; compared with the default min 0.25 it
+  // would read as a second error.
+  json doc = walls_scene();
+  doc["particles"]["radius"]["min"] = -1;
+  doc["particles"]["radius"]["max"] = 0.2;
+  const auto errors = errors_of(doc);
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_EQ(errors[0].pointer, "/particles/radius/min");
+}
+
+TEST(SceneDocument, CriticalStateOutsideAShearStageIsOneErrorThatSaysSo) {
+  for (const json value : {json(true), json(false)}) {
+    json doc = walls_scene();
+    doc["protocol"][0]["until"] = {{"critical_state", value}};
+    const auto errors = errors_of(doc);
+    ASSERT_EQ(errors.size(), 1u) << describe(errors);
+    EXPECT_TRUE(
+        has_error(errors, "/protocol/0/until/critical_state", "not allowed outside a shear stage"))
+        << describe(errors);
+  }
+}
+
 TEST(SceneDocument, UnknownTopLevelFieldSuggestsTheKnownName) {
   auto doc = walls_scene();
   doc["partciles"] = doc["particles"];

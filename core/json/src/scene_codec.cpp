@@ -430,6 +430,10 @@ class SceneReader {
     if (const json* critical = r.field("critical_state")) {
       if (critical->is_boolean() && critical->get<bool>()) {
         until.critical_state = true;
+      } else if (kind && kind != StageKind::shear) {
+        r.error("critical_state",
+                "not allowed outside a shear stage (a compress or relax stage ends on "
+                "kinetic_energy_per_disc or pressure_tolerance)");
       } else {
         r.error("critical_state",
                 "must be true (end the stage at the critical state, strain is the cap), got " +
