@@ -18,11 +18,17 @@ def main():
         sys.exit(__doc__)
     out = sys.argv[2] if len(sys.argv) > 2 else "docs/figures/performance.png"
     series = defaultdict(list)  # (code, model) -> [(n, cpu_rate, bytes per disc)]
+    seen = set()
     with open(sys.argv[1]) as f:
         for row in csv.DictReader(f):
             if row["threads"] != "1":
                 continue
             n = int(row["n"])
+            # The threads section reruns the 1-thread rows beside the 2-thread ones (a pair
+            # timed together); the curve takes the scaling section's row, the first.
+            if (row["code"], row["model"], n) in seen:
+                continue
+            seen.add((row["code"], row["model"], n))
             series[(row["code"], row["model"])].append(
                 (n, float(row["cpu_rate"]), float(row["peak_rss_bytes"]) / n))
     if not series:

@@ -58,11 +58,21 @@ struct PairArrays {
         rolling_sliding(list.springs.rolling_sliding.data()) {}
 };
 
+/// The law of a template slot from the stage's parameters: the slot's own type, or the
+/// empty "No..." law when the slot is off.
+template <class Law, class Block>
+Law law_of_slot(const Block& block) {
+  if constexpr (Law::enabled)
+    return Law(block);
+  else
+    return Law{};
+}
+
 template <class Normal, class Tangential, class Rolling>
 struct PairKernel {
   const Normal normal;
-  const laws::Tangential tangential;  // copies: a law behind a reference is reloaded per pair
-  const laws::Rolling rolling;
+  const Tangential tangential;  // copies: a law behind a reference is reloaded per pair
+  const Rolling rolling;
   const DiscInputs d;
   const PairArrays pairs;
   const CellGeometry geom;
@@ -71,8 +81,8 @@ struct PairKernel {
   PairKernel(const LawParameters& params, const DiscState& discs, NeighborList& list,
              const CellGeometry& g, double step)
       : normal(Normal::from(params.normal)),
-        tangential(params.tangential),
-        rolling(params.rolling),
+        tangential(law_of_slot<Tangential>(params.tangential)),
+        rolling(law_of_slot<Rolling>(params.rolling)),
         d(discs),
         pairs(list),
         geom(g),
