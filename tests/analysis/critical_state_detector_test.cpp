@@ -179,7 +179,7 @@ TEST(CriticalStateDetector, ShortRunsSayWhy) {
   EXPECT_EQ(w3.reason, "no shear records yet");
 }
 
-TEST(CriticalStateDetector, TheLoadingRampIsNeverInTheWindow) {
+TEST(CriticalStateDetector, TheWindowStartsAfterTheLoadingRampHasRisen) {
   // As the 1024-disc runs stopped by until: critical_state at strain 0.3: q/p rises
   // from 0.05 to its level 0.4 within 0.03 of strain, then noise of 0.06 (phi 0.8), one
   // record per 0.004. The ramp is too short for the tests to see, so the earliest passing
@@ -192,6 +192,8 @@ TEST(CriticalStateDetector, TheLoadingRampIsNeverInTheWindow) {
     const CriticalStateWindow w = detect_critical_state(rec, 0.32);
     if (!w.reached) continue;
     ++reached;
+    // The rule's level, 0.4 - 3 x 0.06, is crossed noise-free at strain 0.015; a noisy
+    // record may cross it one record (0.004) early, none of the ramp's low half may.
     EXPECT_GE(w.strain_begin, 0.012) << "seed " << seed << ": the window starts on the ramp";
   }
   EXPECT_GE(reached, 5);  // the rule moves the start; it does not refuse short runs

@@ -266,7 +266,7 @@ CriticalStateWindow detect_critical_state(std::span<const ObservableRecord> reco
     return std::all_of(tests.begin(), tests.end(), [](const auto& t) { return t.passed; });
   };
 
-  // The loading ramp from the isotropic state is never part of the critical state, even
+  // The loading ramp from the isotropic state is not part of the critical state, even
   // when it is too short for the tests to see in noisy data (a few records of a 0.3-strain
   // window): the window starts once q/p has first reached its level in the reference window
   // (its mean less three times one record's scatter: a flat noisy run loses its first

@@ -15,9 +15,10 @@
 //     window that a straight line through the whole window would average away;
 //   - first-half slope: as the slope, over the first half only (a window centred on a
 //     peak has neither a slope nor unequal halves).
-// The window is the earliest start (the longest window) that passes, and never starts on
-// the loading ramp: not before q/p first reaches its reference-window mean less three
-// times one record's scatter.
+// The window is the earliest start (the longest window) that passes, and does not start
+// before q/p first reaches its reference-window mean less three times one record's
+// scatter: the low part of the loading ramp is left out (noise may put a record of the
+// ramp's top above that level).
 #pragma once
 
 #include <cstdint>
