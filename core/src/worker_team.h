@@ -34,10 +34,12 @@ class WorkerTeam {
 };
 
 /// The team for `discs` discs when the caller leaves the count open: one thread per
-/// kDiscsPerThread discs, at least 1, at most the hardware's threads. Below 2 x
-/// kDiscsPerThread a second thread costs more in hand-overs than it saves (at 1024 discs 2
-/// threads ran at 0.5x of one; at 16384, 1.38x: docs/performance.md).
-inline constexpr std::size_t kDiscsPerThread = 8192;
+/// kDiscsPerThread discs, at least 1, at most the hardware's threads. Since the faster
+/// single-thread pass, a second thread ran at 0.38x of one at 1024 discs, 0.56x at 16384,
+/// 0.63x at 65536, 0.95x at 262144 and 1.03x at 1,048,576 on the 2-core machine
+/// (docs/data/performance/threads-2026-12-15.txt): the serial gather and the hand-overs
+/// cost more than the split saves, so a team is chosen only beyond a million discs.
+inline constexpr std::size_t kDiscsPerThread = std::size_t{1} << 20;
 int auto_thread_count(std::size_t discs);
 
 /// [begin, end) of part `part` of `parts` equal slices of n items.
