@@ -89,7 +89,7 @@ TEST(SceneDocument, OneBadLeafIsOneError) {
 }
 
 TEST(SceneDocument, CriticalStateOutsideAShearStageIsOneErrorThatSaysSo) {
-  for (const json value : {json(true), json(false)}) {
+  for (const json& value : {json(true), json(false)}) {
     json doc = walls_scene();
     doc["protocol"][0]["until"] = {{"critical_state", value}};
     const auto errors = errors_of(doc);

@@ -590,6 +590,11 @@ json write_contact(const ContactModel& model, bool as_override) {
 
 json write_particles(const Particles& particles, const std::optional<std::string>& from_job) {
   if (particles.from_packing()) {
+    if (!particles.from_file && !from_job) {
+      // Written without its source the document would not parse back.
+      throw std::invalid_argument(
+          "to_json: the scene's packing comes from a job; pass its from_job");
+    }
     json out = json::object();
     if (particles.from_file) out["from_file"] = *particles.from_file;
     if (from_job) out["from_job"] = *from_job;
