@@ -121,10 +121,12 @@ paths:
               schema: {$ref: "#/components/schemas/Job"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
+        "408": {$ref: "#/components/responses/RequestTimeout"}
         "413": {$ref: "#/components/responses/TooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
         "503": {$ref: "#/components/responses/Unavailable"}
+        "507": {$ref: "#/components/responses/InsufficientStorage"}
     get:
       tags: [jobs]
       operationId: listJobs
@@ -445,10 +447,12 @@ paths:
               schema: {$ref: "#/components/schemas/Sweep"}
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
+        "408": {$ref: "#/components/responses/RequestTimeout"}
         "413": {$ref: "#/components/responses/TooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Unprocessable"}
         "503": {$ref: "#/components/responses/Unavailable"}
+        "507": {$ref: "#/components/responses/InsufficientStorage"}
   /v1/sweeps/{id}:
     parameters:
       - $ref: "#/components/parameters/SweepId"
@@ -546,6 +550,18 @@ components:
       content:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
+    RequestTimeout:
+      description: The body stopped arriving within --body-timeout-s of the headers, plus 1 s per 64 KiB received (request-timeout); the connection is closed.
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
+    InsufficientStorage:
+      description: The data directory's disk is full (insufficient-storage); nothing was stored.
+      headers:
+        Retry-After: {$ref: "#/components/headers/Retry-After"}
+      content:
+        application/problem+json:
+          schema: {$ref: "#/components/schemas/Problem"}
     TooLarge:
       description: The body exceeds --max-body-bytes (body-too-large, with limit).
       content:
@@ -562,7 +578,7 @@ components:
         application/problem+json:
           schema: {$ref: "#/components/schemas/Problem"}
     Unavailable:
-      description: Queue full (queue-full), stream cap reached (too-many-streams) or shutting down (shutting-down); see Retry-After.
+      description: Queue full (queue-full), stream cap reached (too-many-streams), shutting down (shutting-down), a read-only store (read-only) or a store that cannot be written (storage-unavailable); see Retry-After.
       headers:
         Retry-After: {$ref: "#/components/headers/Retry-After"}
       content:
@@ -636,7 +652,7 @@ components:
       type: [object, "null"]
       required: [kind, message]
       properties:
-        kind: {type: string, enum: [invalid_scene, numerical_instability, interrupted, internal, resource_limit]}
+        kind: {type: string, enum: [invalid_scene, numerical_instability, resource_limit, internal, interrupted, cancelled, time_limit, node_failure, out_of_memory, preempted, slurm_failed, slurm_boot_fail, slurm_deadline, slurm_submit, lost], description: "why the job failed; the Slurm executor adds the kinds after interrupted (docs/cluster.md)"}
         message: {type: string}
         step: {type: integer}
         disc: {type: integer}

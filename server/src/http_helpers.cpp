@@ -298,6 +298,9 @@ void parse_tags(const nlohmann::json& tags, std::map<std::string, std::string>& 
 
 bool read_idempotency_key(const httplib::Request& req, httplib::Response& res,
                           const nlohmann::json& body, IdempotencyKey& out) {
+  // No key: nothing to hash. (cpp-httplib drops a header with an empty value, so an
+  // empty key reads as none.)
+  if (!req.has_header("Idempotency-Key")) return true;
   const std::string key = req.get_header_value("Idempotency-Key");
   if (key.size() > 255 || std::any_of(key.begin(), key.end(), [](char c) {
         return static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e;

@@ -55,13 +55,7 @@ std::optional<ServiceError> JobManager::intake_error_now() const {
 }
 
 ServiceError JobManager::job_not_found(const std::string& id) {
-  if (!IdGenerator::valid(id, 'j')) {
-    // Through a local: GCC 12 sees a false -Wrestrict in "'" + id.substr(...) here.
-    const std::string shown = id.substr(0, 64);
-    return ServiceError::make(ErrorKind::job_not_found,
-                              "'" + shown + "' is not a job id (j + 20 hex digits)");
-  }
-  return ServiceError::make(ErrorKind::job_not_found, "no job " + id);
+  return ServiceError::not_found(ErrorKind::job_not_found, 'j', "job", id);
 }
 
 std::size_t JobManager::free_slots() const {

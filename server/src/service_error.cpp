@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "shearcell/server/id_generator.h"
+
 namespace shearcell::server {
 
 const char* to_string(ErrorKind kind) {
@@ -46,6 +48,17 @@ ServiceError ServiceError::make(ErrorKind kind, std::string detail) {
   e.kind = kind;
   e.detail = std::move(detail);
   return e;
+}
+
+ServiceError ServiceError::not_found(ErrorKind kind, char prefix, const std::string& noun,
+                                     const std::string& id) {
+  if (!IdGenerator::valid(id, prefix)) {
+    // Through a local: GCC 12 sees a false -Wrestrict in "'" + id.substr(...) here.
+    const std::string shown = id.substr(0, 64);
+    return make(kind, "'" + shown + "' is not a " + noun + " id (" + std::string(1, prefix) +
+                          " + 20 hex digits)");
+  }
+  return make(kind, "no " + noun + " " + id);
 }
 
 ServiceError ServiceError::limit_error(const std::string& name, nlohmann::json value,

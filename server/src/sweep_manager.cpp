@@ -34,13 +34,7 @@ nlohmann::json combine(const std::vector<nlohmann::json>& estimates) {
 }  // namespace
 
 ServiceError SweepManager::sweep_not_found(const std::string& id) {
-  if (!IdGenerator::valid(id, 's')) {
-    // Through a local: GCC 12 sees a false -Wrestrict in "'" + id.substr(...) here.
-    const std::string shown = id.substr(0, 64);
-    return ServiceError::make(ErrorKind::sweep_not_found,
-                              "'" + shown + "' is not a sweep id (s + 20 hex digits)");
-  }
-  return ServiceError::make(ErrorKind::sweep_not_found, "no sweep " + id);
+  return ServiceError::not_found(ErrorKind::sweep_not_found, 's', "sweep", id);
 }
 
 std::set<std::string> SweepManager::recover() {

@@ -343,8 +343,7 @@ TEST_F(JobsApi, FromJobStartsFromTheFinalCheckpointOrAFrame) {
   const json framed_job = wait_for(from_frame, {"succeeded", "failed"});
   EXPECT_EQ(framed_job["state"], "succeeded") << framed_job["error"].dump();
   const json source_frame = get_json("/v1/jobs/" + prep + "/frames/1");
-  EXPECT_EQ(get_json("/v1/jobs/" + from_frame + "/frames/0")["position"],
-            source_frame["position"]);
+  EXPECT_EQ(get_json("/v1/jobs/" + from_frame + "/frames/0")["position"], source_frame["position"]);
   EXPECT_NE(get_json("/v1/jobs/" + id + "/frames/0")["position"], source_frame["position"]);
   json unknown = next;
   unknown["particles"]["from_job"] = "j00000000000000000000";

@@ -139,22 +139,23 @@ TEST(FailureKinds, EveryKindRoundTripsThroughItsUniqueString) {
   EXPECT_EQ(failure_kind_from_string(""), std::nullopt);
 }
 
-TEST(FailureKinds, TheKindsOpenApiDocumentsAreKnown) {
+TEST(FailureKinds, OpenApiDocumentsExactlyTheKindsTheServiceReports) {
   std::ifstream in(SHEARCELL_OPENAPI);
   ASSERT_TRUE(in);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // JobError.kind: {type: string, enum: [invalid_scene, ...]}
+  // Error.kind: {type: string, enum: [invalid_scene, ...], ...}
   std::smatch m;
   ASSERT_TRUE(
       std::regex_search(text, m, std::regex(R"(kind: \{type: string, enum: \[([^\]]*)\])")));
   std::stringstream list(m[1].str());
-  int count = 0;
+  std::set<std::string> documented, reported;
   for (std::string item; std::getline(list, item, ',');) {
     item.erase(0, item.find_first_not_of(' '));
-    EXPECT_TRUE(failure_kind_from_string(item).has_value()) << item;
-    ++count;
+    documented.insert(item);
   }
-  EXPECT_EQ(count, 5);
+  for (int i = 0; i <= static_cast<int>(FailureKind::last); ++i)
+    reported.insert(to_string(static_cast<FailureKind>(i)));
+  EXPECT_EQ(documented, reported);
   EXPECT_EQ(make_failure(FailureKind::resource_limit, "m", "h").kind, "resource_limit");
 }
 

@@ -1,5 +1,5 @@
 // Why a job failed: the `kind` of a failed job's error object (service.md "Jobs",
-// api/openapi.yaml JobError, docs/cluster.md for the Slurm kinds). The strings are a
+// api/openapi.yaml Error.kind, docs/cluster.md for the Slurm kinds). The strings are a
 // contract on the wire and on disk (status.json, exit-N.json): one table holds them.
 #pragma once
 

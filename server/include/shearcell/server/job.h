@@ -29,7 +29,7 @@ class Job {
 
   // Fixed at creation; scene_doc and scene are dropped once the job has finished
   // (release_finished_locked, under mutex) and scene.json is read again when needed.
-  nlohmann::json scene_doc;  ///< the scene as submitted
+  nlohmann::json scene_doc;        ///< the scene as submitted
   nlohmann::json kept_scene_name;  ///< the scene's name, kept when scene_doc is released
   Scene scene;
   std::map<std::string, std::string> tags;

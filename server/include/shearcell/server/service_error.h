@@ -46,6 +46,10 @@ struct ServiceError {
   std::optional<std::pair<std::string, nlohmann::json>> limit;  ///< {name, value}
 
   static ServiceError make(ErrorKind kind, std::string detail);
+  /// `kind` for an id that names nothing: "'x' is not a <noun> id (<prefix> + 20 hex
+  /// digits)" when malformed, else "no <noun> <id>".
+  static ServiceError not_found(ErrorKind kind, char prefix, const std::string& noun,
+                                const std::string& id);
   /// A limit error naming the limit and the place in the request that exceeds it.
   static ServiceError limit_error(const std::string& name, nlohmann::json value,
                                   const std::string& pointer, const std::string& detail);
