@@ -332,10 +332,19 @@ Result<SweepCancellation> SweepManager::cancel(const std::string& id) {
     std::lock_guard lock(mutex_);
     auto it = sweeps_.find(id);
     if (it == sweeps_.end()) return sweep_not_found(id);
-    it->second["cancel_requested"] = true;
     sweep = it->second;
   }
-  store_.save_sweep(id, sweep);
+  sweep["cancel_requested"] = true;
+  try {
+    store_.save_sweep(id, sweep);
+  } catch (const StoreError& e) {
+    // Nothing cancelled and the sweep as it was: the client may retry (507/503, not 500).
+    return store_error(e.os_error(), e.what());
+  }
+  {
+    std::lock_guard lock(mutex_);
+    sweeps_[id]["cancel_requested"] = true;
+  }
   bool any = false;
   for (const auto& entry : sweep["jobs"]) {
     auto job = jobs_.find(entry.value("job_id", ""));

@@ -308,6 +308,34 @@ TEST_F(FullDisk, RefusesWith507StaysTrueOnDiskAndRestartsReadOnly) {
   EXPECT_FALSE(submit(load_scene()).empty());
 }
 
+TEST_F(FullDisk, ASweepCancelThatCannotBeStoredIs507AndChangesNothing) {
+  start();
+  json body = {{"scene", long_scene()},
+               {"parameter", "/contact/rotation_threshold/mu_c"},
+               {"values", {0.1, 0.2}}};
+  auto r = post_json("/v1/sweeps", body);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 201) << r->body;
+  const std::string id = json::parse(r->body)["id"];
+  fill();
+  {  // the last block too: a small sweep file could still fit in what fill() leaves
+    std::ofstream last(mount_point + "/filler-last", std::ios::binary);
+    const std::string block(4096, 'x');
+    while (last.write(block.data(), static_cast<std::streamsize>(block.size())) && last.flush()) {
+    }
+  }
+  // Before: 500 "internal", with the flag already set in memory.
+  expect_problem(client()->Post(("/v1/sweeps/" + id + "/cancel").c_str()), 507,
+                 "insufficient-storage");
+  unfill();
+  fs::remove(mount_point + "/filler-last");
+  EXPECT_NE(get_json("/v1/sweeps/" + id)["state"],
+            "cancelling");  // the refused cancel left no trace
+  auto again = client()->Post(("/v1/sweeps/" + id + "/cancel").c_str());
+  ASSERT_TRUE(again);
+  EXPECT_TRUE(again->status == 200 || again->status == 202) << again->body;
+}
+
 TEST_F(Reliability, NumberBeyondDoubleIs400WithItsPointer) {
   start();
   std::string body = load_scene().dump();
