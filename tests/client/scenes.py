@@ -40,9 +40,12 @@ def small_scene(strain: float = 0.05, **overrides: Any) -> Dict[str, Any]:
     return scene
 
 
-def long_scene(strain: float = 2.0) -> Dict[str, Any]:
+def long_scene(strain: float = 20.0) -> Dict[str, Any]:
     """A run that lasts long enough to be cancelled or interrupted while it runs,
-    checkpointing often so that a restart resumes it."""
+    checkpointing often so that a restart resumes it. One unit of strain takes about
+    0.5 s on one core of the 2-core machine (2026-12-21): a test that needs the job
+    still running after it has seen the shear start must leave it seconds, not
+    tenths (the Slurm executor relays events with a delay)."""
     scene = small_scene(strain)
     scene["output"]["observables_every"] = {"strain": 0.01}
     scene["output"]["frames_every"] = {"strain": 0.5}

@@ -12,7 +12,7 @@ from scenes import long_scene
 
 def test_stream_resumes_across_a_daemon_restart(make_daemon) -> None:
     daemon = make_daemon()
-    scene = long_scene(strain=0.4)
+    scene = long_scene(strain=4.0)
     job = daemon.client().submit(scene)
     errors = []
     seen = []
@@ -54,7 +54,7 @@ def test_stream_resumes_across_a_daemon_restart(make_daemon) -> None:
 
 def test_wait_outlives_a_daemon_restart(make_daemon) -> None:
     daemon = make_daemon()
-    job = daemon.client().submit(long_scene(strain=0.4))
+    job = daemon.client().submit(long_scene(strain=4.0))
     outcome: list = []
     waiter = threading.Thread(target=lambda: outcome.append(job.wait(progress=False, poll_interval=0.1,
                                                                      timeout=120)))

@@ -29,7 +29,7 @@ def observables_of(job: shearcell.Job) -> list:
 
 
 def test_resume_after_cancel_is_bit_identical_to_an_uninterrupted_run(client: shearcell.Client, tmp_path) -> None:
-    scene = long_scene(strain=0.25)
+    scene = long_scene(strain=8.0)  # ~4 s: the cancel lands mid-shear
     reference = client.submit(scene, tags={"role": "reference"})
     job = client.submit(scene, tags={"role": "resumed"})
     for record in job.iter_observables(wait=5):
@@ -68,7 +68,7 @@ def test_resume_refuses_a_job_that_succeeded_or_runs(client: shearcell.Client, f
     with pytest.raises(shearcell.Conflict) as err:
         finished_job.resume()
     assert "succeeded" in str(err.value)
-    running = client.submit(long_scene(strain=0.2))
+    running = client.submit(long_scene())
     try:
         with pytest.raises(shearcell.Conflict) as err:
             running.resume()

@@ -37,8 +37,10 @@ TEST(ExampleScenes, PaperWallsIsThePapersSetup) {
   EXPECT_EQ(scene.contact.rotation_threshold->mu_c, 0.5);
   ASSERT_EQ(scene.protocol.size(), 2u);
   EXPECT_EQ(scene.protocol[1].inertial_number, 1e-3);
-  EXPECT_EQ(scene.protocol[1].strain, 2.0);  // the cap: the shear ends at the critical state
-  EXPECT_TRUE(scene.protocol[1].until.critical_state);
+  // A fixed strain of 1, analysed afterwards: at 1024 discs `until: critical_state`
+  // stopped on windows of 0.014-0.32 strain with error bars 1.5-3x the long run's.
+  EXPECT_EQ(scene.protocol[1].strain, 1.0);
+  EXPECT_FALSE(scene.protocol[1].until.critical_state);
   EXPECT_TRUE(scene.output.fields.contacts);
 }
 
