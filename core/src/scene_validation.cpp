@@ -71,18 +71,6 @@ bool boundary_sets(const Boundary& b, BoundaryField field) {
   return false;
 }
 
-constexpr std::array kStageFields{StageField::until,      StageField::solid_fraction,
-                                  StageField::max_steps,  StageField::inertial_number,
-                                  StageField::shear_rate, StageField::strain,
-                                  StageField::steps,      StageField::time};
-constexpr std::array kBoundaryFields{BoundaryField::solid_fraction,   BoundaryField::box,
-                                     BoundaryField::barostat,         BoundaryField::aspect_ratio,
-                                     BoundaryField::wall_disc_radius, BoundaryField::wall_mass,
-                                     BoundaryField::wall_discs};
-constexpr std::array kOutputIntervals{OutputInterval::observables_every,
-                                      OutputInterval::frames_every,
-                                      OutputInterval::checkpoint_every};
-
 class SceneChecker {
  public:
   SceneChecker(const Scene& scene, const SceneLimits& limits,

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "http_helpers.h"
 #include "shearcell/io/stored_frame.h"
 #include "shearcell/server/job_manager.h"
 #include "shearcell/server/problem.h"
@@ -71,11 +72,6 @@ nlohmann::json frame_json(const Job& job, const io::StoredFrame& f) {
           {"contacts", std::move(contacts)}};
 }
 
-void send_frame_problem(httplib::Response& res, int status, const std::string& slug,
-                        const std::string& detail) {
-  Problem::make(status, slug, detail).send(res);
-}
-
 }  // namespace
 
 void install_frame_routes(httplib::Server& server, JobManager& jobs) {
@@ -99,9 +95,9 @@ void install_frame_routes(httplib::Server& server, JobManager& jobs) {
     const JobState state = job->current_state();
     std::error_code exists_ec;
     if (!std::filesystem::exists(path, exists_ec))
-      return send_frame_problem(res, 404, "frame-not-found",
-                                std::string("job is ") + to_string(state) +
-                                    " and has written no trajectory yet; retry once it runs");
+      return send_problem(res, 404, "frame-not-found",
+                          std::string("job is ") + to_string(state) +
+                              " and has written no trajectory yet; retry once it runs");
     try {
       const io::StoredFrame f = io::read_stored_frame(path, k);
       res.status = 200;
@@ -109,14 +105,14 @@ void install_frame_routes(httplib::Server& server, JobManager& jobs) {
           frame_json(*job, f).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
           "application/json");
     } catch (const io::FrameOutOfRange& e) {
-      send_frame_problem(res, 404, "frame-not-found",
-                         std::string(e.what()) + "; job is " + to_string(state));
+      send_problem(res, 404, "frame-not-found",
+                   std::string(e.what()) + "; job is " + to_string(state));
     } catch (const io::IoError& e) {
       // A trajectory whose writer has only begun its layout is not readable yet.
       if (!is_terminal(state))
-        return send_frame_problem(res, 404, "frame-not-found",
-                                  std::string("no frame is readable yet: ") + e.what());
-      send_frame_problem(res, 500, "internal", e.what());
+        return send_problem(res, 404, "frame-not-found",
+                            std::string("no frame is readable yet: ") + e.what());
+      send_problem(res, 500, "internal", e.what());
     }
   });
 }

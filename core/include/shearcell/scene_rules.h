@@ -5,6 +5,7 @@
 // Errors point into the scene's JSON form (RFC 6901), whose names mirror the struct's.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -71,6 +72,11 @@ enum class StageField {
   steps,
   time
 };
+inline constexpr std::array kStageFields{StageField::until,      StageField::solid_fraction,
+                                         StageField::max_steps,  StageField::inertial_number,
+                                         StageField::shear_rate, StageField::strain,
+                                         StageField::steps,      StageField::time};
+static_assert(kStageFields.size() == static_cast<std::size_t>(StageField::time) + 1);
 const char* to_string(StageField field);
 bool stage_takes(StageKind kind, StageField field);
 
@@ -85,12 +91,23 @@ enum class BoundaryField {
   wall_mass,
   wall_discs
 };
+inline constexpr std::array kBoundaryFields{
+    BoundaryField::solid_fraction,   BoundaryField::box,
+    BoundaryField::barostat,         BoundaryField::aspect_ratio,
+    BoundaryField::wall_disc_radius, BoundaryField::wall_mass,
+    BoundaryField::wall_discs};
+static_assert(kBoundaryFields.size() == static_cast<std::size_t>(BoundaryField::wall_discs) + 1);
 const char* to_string(BoundaryField field);
 std::optional<std::string> boundary_refusal(BoundaryType type, BoundaryField field);
 
 /// The output intervals (scene.md) and the units each takes: records and frames follow the
 /// run's strain, steps or time; checkpoints its steps, strain or wall-clock seconds.
 enum class OutputInterval { observables_every, frames_every, checkpoint_every };
+inline constexpr std::array kOutputIntervals{OutputInterval::observables_every,
+                                             OutputInterval::frames_every,
+                                             OutputInterval::checkpoint_every};
+static_assert(kOutputIntervals.size() ==
+              static_cast<std::size_t>(OutputInterval::checkpoint_every) + 1);
 const char* to_string(OutputInterval which);
 const std::vector<IntervalUnit>& interval_units(OutputInterval which);
 

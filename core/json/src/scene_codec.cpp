@@ -348,10 +348,7 @@ class SceneReader {
       boundary.barostat.damping = b.number("damping", NumberRange::non_negative());
     }
     if (!type) return boundary;
-    for (const BoundaryField field :
-         {BoundaryField::solid_fraction, BoundaryField::box, BoundaryField::barostat,
-          BoundaryField::aspect_ratio, BoundaryField::wall_disc_radius, BoundaryField::wall_mass,
-          BoundaryField::wall_discs}) {
+    for (const BoundaryField field : kBoundaryFields) {
       if (const auto refusal = boundary_refusal(*type, field)) r.forbid(to_string(field), *refusal);
     }
     return boundary;
