@@ -340,9 +340,13 @@ class SceneChecker {
       };
       refuse(u.kinetic_energy_per_disc.has_value(), "kinetic_energy_per_disc");
       refuse(u.pressure_tolerance.has_value(), "pressure_tolerance");
+      if (u.mu_star_error && !u.critical_state)
+        add(child(at, "mu_star_error"),
+            "needs critical_state: true (the error bar is mu*'s over the critical-state window)");
       return;
     }
     if (u.critical_state) add(child(at, "critical_state"), "not allowed outside a shear stage");
+    if (u.mu_star_error) add(child(at, "mu_star_error"), "not allowed outside a shear stage");
     if (u.pressure_tolerance && !scene_.boundary.confining_pressure &&
         readable({"/boundary/confining_pressure"})) {
       add(child(at, "pressure_tolerance"), "needs boundary.confining_pressure to compare against");

@@ -65,7 +65,7 @@ def preparation(geometry, discs, seed, dt_fraction):
     }
 
 
-def shear_scene(prep_id, geometry, strain, reading, dt_fraction, until_critical_state):
+def shear_scene(prep_id, geometry, strain, reading, dt_fraction, until):
     contact = copy.deepcopy(CONTACT)
     contact["rotation_threshold"] = {"mu_c": 0.0, **READINGS[reading]}
     boundary = dict(BOUNDARY[geometry])
@@ -77,7 +77,7 @@ def shear_scene(prep_id, geometry, strain, reading, dt_fraction, until_critical_
         "contact": contact,
         "boundary": boundary,
         "protocol": [{"stage": "shear", "inertial_number": 1.0e-3, "strain": strain,
-                      **({"until": {"critical_state": True}} if until_critical_state else {})}],
+                      **({"until": until} if until else {})}],
         "integration": {"dt_fraction": dt_fraction, "max_overlap": 0.5},
         "output": {"observables_every": {"strain": 0.004}, "frames_every": {"strain": 0.1},
                    "fields": ["position", "velocity", "angular_velocity", "contacts"]},
@@ -102,10 +102,18 @@ def main():
     ap.add_argument("--out", default="docs/data/reproduction")
     ap.add_argument("--until-critical-state", action="store_true",
                     help="end each shear when the detector has its window; --strain is the cap")
+    ap.add_argument("--mu-star-error", type=float,
+                    help="with --until-critical-state: end each shear only once mu*'s error bar "
+                         "over the window is at most this (until.mu_star_error)")
     ap.add_argument("--dt-fraction", type=float, default=0.05,
                     help="integration.dt_fraction of every job (default: the `fast` preset, "
                          "within 1.4 error bars of 0.005 on this scene: docs/speed-accuracy.md)")
     args = ap.parse_args()
+    if args.mu_star_error is not None and not args.until_critical_state:
+        ap.error("--mu-star-error needs --until-critical-state")
+    until = ({"critical_state": True,
+              **({"mu_star_error": args.mu_star_error} if args.mu_star_error else {})}
+             if args.until_critical_state else None)
     seeds = [int(s) for s in args.seeds.split(",") if s]
     values = [float(v) for v in args.values.split(",") if v]
     geometries = [g for g in args.geometries.split(",") if g]
@@ -148,8 +156,7 @@ def main():
     sweeps = {}
     for (g, r, s), todo_values in todo.items():
         sweeps[(g, r, s)] = client.sweep(
-            shear_scene(preps[(g, s)].id, g, args.strain, r, args.dt_fraction,
-                        args.until_critical_state),
+            shear_scene(preps[(g, s)].id, g, args.strain, r, args.dt_fraction, until),
             "/contact/rotation_threshold/mu_c", todo_values, seeds=[s],
             fit="saturating_exponential")
     for (g, r, s), sweep in sweeps.items():
@@ -160,6 +167,7 @@ def main():
             out = {"geometry": g, "reading": r, "seed": s, "mu_c": entry["value"],
                    "discs": args.discs, "dt_fraction": args.dt_fraction,
                    "strain_cap": args.strain, "until_critical_state": args.until_critical_state,
+                   "mu_star_error_target": args.mu_star_error,
                    "job_id": entry["job_id"], "state": job.status()["state"],
                    "reached": analysis["critical_state"]["reached"],
                    "window": f"{analysis['critical_state']['strain_begin']}-{analysis['critical_state']['strain_end']}",

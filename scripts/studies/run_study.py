@@ -150,10 +150,19 @@ SPEED_BASES = {f"{bc}_mu{mu_c:g}": both(setter(["particles", "count"], 1024),
                                         walls() if bc == "walls" else (lambda s: None),
                                         threshold(mu_c) if mu_c else (lambda s: None))
                for bc in ("le", "walls") for mu_c in (0.5, 0)}
+def compression_cap(step_factor):
+    """The compression's max_steps (default 2,000,000 at dt_fraction 0.02) times the factor
+    by which a knob shortens the step, so that the cap stays the same physical time: at
+    dt_fraction 0.005 the default cap stopped the compression before it settled."""
+    return setter(["protocol", 0, "max_steps"], int(2_000_000 * max(1.0, step_factor)))
+
+
 SPEED_KNOBS = {
     "dt": ("dt_fraction", [0.1, 0.05, 0.01, 0.005],
-           lambda v: setter(["integration", "dt_fraction"], v)),
-    "k": ("stiffness x", [0.01, 0.1, 10], stiffness_level),
+           lambda v: both(setter(["integration", "dt_fraction"], v), compression_cap(0.02 / v))),
+    # The linear springs' periods set the step: it shortens as sqrt(factor).
+    "k": ("stiffness x", [0.01, 0.1, 10],
+          lambda v: both(stiffness_level(v), compression_cap(v ** 0.5))),
     "I": ("I", [1e-2, 3e-3, 3e-4, 1e-4], lambda v: setter(["protocol", 1, "inertial_number"], v)),
     "N": ("N", [256, 4096], lambda v: setter(["particles", "count"], v)),
 }

@@ -168,7 +168,9 @@ TEST(RunAnalysis, ForceDistributionsOverTheCriticalState) {
   EXPECT_EQ(s.rolling_torque.samples, 0);
   EXPECT_EQ(s.rolling_torque.reason,
             "all " + std::to_string(s.window.records) +
-                " output steps had only zero values (is the law in the scene?)");
+                " output steps had only zero values (the law is not in the scene, or nothing "
+                "loads it: a rotation threshold that blocks every disc in contact keeps the "
+                "rolling springs at rest)");
   const std::string dump = to_json(s).dump();
   EXPECT_EQ(dump.find("nan"), std::string::npos);
 }
@@ -410,6 +412,69 @@ TEST(RunAnalysis, AShearUntilTheCriticalStateSaysWhatEndedIt) {
   EXPECT_TRUE(flat.critical_state().reached);
   EXPECT_EQ(flat.critical_state().ended_by, "critical_state");
   EXPECT_EQ(to_json(flat.finish())["critical_state"]["until"]["ended_by"], "critical_state");
+}
+
+TEST(RunAnalysis, AnErrorBarTargetEndsTheShearOnlyOnceMuStarIsThatPrecise) {
+  Scene scene;
+  Stage shear;
+  shear.kind = StageKind::shear;
+  shear.strain = 0.8;
+  shear.until.critical_state = true;
+  scene.protocol = {shear};
+  const AnalysisOptions plain_options = analysis_options_for(scene);
+  scene.protocol[0].until.mu_star_error = 2.5e-4;
+  const AnalysisOptions options = analysis_options_for(scene);
+  ASSERT_EQ(options.critical_state_mu_star_error, 2.5e-4);
+  EXPECT_FALSE(plain_options.critical_state_mu_star_error.has_value());
+
+  // Stationary from the start, white noise of 0.002 on q and p: mu* = q/p scatters by
+  // about 0.002 sqrt(1 + 0.3^2) / 1, so its error bar over n records is 3 x that / sqrt(n).
+  SyntheticSeries steady{[](double) { return 0.2; }, [](double) { return 1.0; },
+                         [](double) { return 0.3; }, 0.002, 0.0};
+  const auto records = synthetic_records(steady, 800, 0.8, 5);
+  RunAnalysis plain(plain_options), precise(options);
+  std::size_t plain_end = 0, precise_end = 0;
+  double error_at_end = 0, error_before_end = 0;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    plain.add_record(records[k]);
+    precise.add_record(records[k]);
+    if (!plain_end && plain.critical_state().ended_by == "critical_state") plain_end = k + 1;
+    const CriticalStateWindow w = precise.critical_state();
+    if (w.ended_by == "critical_state") {
+      precise_end = k + 1;
+      error_at_end = w.mu_star_window_error.value();
+      break;
+    }
+    if (w.reached) {
+      EXPECT_EQ(w.ended_by, "") << "reached but not precise: still shearing";
+      EXPECT_NE(w.reason.find("above the target 0.00025"), std::string::npos) << w.reason;
+      error_before_end = w.mu_star_window_error.value();
+    }
+  }
+  ASSERT_GT(plain_end, 0u);
+  ASSERT_GT(precise_end, plain_end) << "the target asks for more records than the detector";
+  EXPECT_LE(error_at_end, 2.5e-4);
+  EXPECT_GT(error_before_end, 2.5e-4);
+  // The analytic error bar of the window's mean at the record the stage ended.
+  const CriticalStateWindow w = precise.critical_state();
+  const double analytic = 3 * 0.002 * std::sqrt(1 + 0.09) / std::sqrt(double(w.records));
+  EXPECT_NEAR(error_at_end, analytic, 0.3 * analytic);
+  const nlohmann::json j = to_json(precise.finish());
+  EXPECT_EQ(j["critical_state"]["until"]["mu_star_error"], 2.5e-4);
+  EXPECT_EQ(j["critical_state"]["until"]["mu_star_window_error"], error_at_end);
+  EXPECT_EQ(j["averages"]["mu_star"]["error"], error_at_end);
+
+  // A target no run of this length meets: the cap ends the shear and says why.
+  scene.protocol[0].until.mu_star_error = 1e-9;
+  RunAnalysis unmet(analysis_options_for(scene));
+  for (const auto& r : records) unmet.add_record(r);
+  const CriticalStateWindow capped = unmet.critical_state();
+  EXPECT_TRUE(capped.reached);
+  EXPECT_EQ(capped.ended_by, "strain_cap");
+  EXPECT_EQ(capped.reason.rfind(
+                "the strain cap 0.8 was sheared before mu*'s error bar met until.mu_star_error", 0),
+            0u)
+      << capped.reason;
 }
 
 TEST(RunAnalysis, MemoryIsBoundedByTheChunkCount) {

@@ -659,6 +659,28 @@ TEST(Protocol, ShearUntilTheCriticalState) {
       has_error(errors_of(doc), "/protocol/0/until/critical_state", "not allowed outside a shear"));
 }
 
+TEST(Protocol, ShearUntilAPreciseCriticalState) {
+  auto doc = walls_scene();
+  doc["protocol"][1]["until"] = {{"critical_state", true}, {"mu_star_error", 0.02}};
+  const Scene scene = scene_of(doc);
+  EXPECT_EQ(scene.protocol[1].until.mu_star_error, 0.02);
+  EXPECT_EQ(to_json(scene)["protocol"][1]["until"]["mu_star_error"], 0.02);
+
+  doc["protocol"][1]["until"] = {{"critical_state", true}, {"mu_star_error", -1}};
+  EXPECT_TRUE(has_error(errors_of(doc), "/protocol/1/until/mu_star_error", "must be > 0"));
+  doc["protocol"][1]["until"] = {{"mu_star_error", 0.02}};
+  auto errors = errors_of(doc);
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_TRUE(has_error(errors, "/protocol/1/until", "needs critical_state: true"));
+
+  doc = walls_scene();
+  doc["protocol"][0]["until"]["mu_star_error"] = 0.1;
+  errors = errors_of(doc);
+  ASSERT_EQ(errors.size(), 1u) << describe(errors);
+  EXPECT_TRUE(
+      has_error(errors, "/protocol/0/until/mu_star_error", "not allowed outside a shear stage"));
+}
+
 TEST(Protocol, InertialNumberNeedsAConfiningPressure) {
   auto doc = walls_scene();
   doc["boundary"] = {{"type", "lees_edwards"}, {"solid_fraction", 0.8}};

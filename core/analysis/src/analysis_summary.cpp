@@ -74,6 +74,11 @@ nlohmann::json to_json(const AnalysisSummary& s) {
         {"strain_cap", number(*s.window.strain_cap)},
         {"ended_by",
          s.window.ended_by.empty() ? nlohmann::json() : nlohmann::json(s.window.ended_by)}};
+    if (s.window.mu_star_error) {
+      critical["until"]["mu_star_error"] = number(*s.window.mu_star_error);
+      critical["until"]["mu_star_window_error"] =
+          s.window.mu_star_window_error ? number(*s.window.mu_star_window_error) : nlohmann::json();
+    }
   }
   nlohmann::json j = {{"critical_state", critical},
                       {"averages", averages},

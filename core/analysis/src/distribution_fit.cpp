@@ -56,10 +56,13 @@ Distribution fit_distribution(const ForceHistogram& h, const DistributionFitOpti
     }
   }
   if (d.samples == 0) {
-    d.reason = h.zero_records() > 0
-                   ? "all " + std::to_string(h.zero_records()) +
-                         " output steps had only zero values (is the law in the scene?)"
-                   : "no contacts recorded";
+    d.reason =
+        h.zero_records() > 0
+            ? "all " + std::to_string(h.zero_records()) +
+                  " output steps had only zero values (the law is not in the scene, or nothing "
+                  "loads it: a rotation threshold that blocks every disc in contact keeps the "
+                  "rolling springs at rest)"
+            : "no contacts recorded";
     return d;
   }
   Exponent e{};

@@ -56,6 +56,8 @@ struct RunAnalysis::Impl {
   void transient(AnalysisSummary& s, const CriticalStateWindow& w) const;
   void add_translation(const Frame& frame, double strain);
   CriticalStateWindow window() const;
+  /// One scalar observable of the shear records from `begin` on.
+  std::vector<double> window_series(const std::string& name, std::size_t begin) const;
 
   AnalysisOptions options;
   mutable std::mutex mutex;
@@ -326,6 +328,7 @@ AnalysisOptions analysis_options_for(const Scene& scene) {
   for (const Stage& st : scene.protocol) {
     if (st.kind == StageKind::shear && st.until.critical_state && st.strain) {
       o.critical_state_strain_cap = *st.strain;
+      o.critical_state_mu_star_error = st.until.mu_star_error;
     }
   }
   return o;
@@ -336,16 +339,44 @@ CriticalStateWindow RunAnalysis::Impl::window() const {
   const auto& cap = options.critical_state_strain_cap;
   if (!cap) return w;
   w.strain_cap = *cap;
-  if (w.reached) {
+  w.mu_star_error = options.critical_state_mu_star_error;
+  bool precise = true;
+  if (w.reached && w.mu_star_error) {
+    const std::vector<double> series =
+        window_series("mu_star", static_cast<std::size_t>(w.begin_index));
+    w.mu_star_window_error = block_average(series).estimate().error;
+    // NaN (too few records for an error bar) is not precise enough.
+    precise = *w.mu_star_window_error <= *w.mu_star_error;
+  }
+  char text[64];
+  if (w.reached && precise) {
     w.ended_by = "critical_state";
   } else if (w.sheared_strain >= *cap * (1 - 1e-9)) {
     w.ended_by = "strain_cap";
-    char cap_text[32];
-    std::snprintf(cap_text, sizeof cap_text, "%.4g", *cap);
-    w.reason = std::string("the strain cap ") + cap_text +
-               " was sheared without a critical state; " + w.reason;
+    std::snprintf(text, sizeof text, "%.4g", *cap);
+    w.reason = std::string("the strain cap ") + text +
+               (w.reached ? " was sheared before mu*'s error bar met until.mu_star_error; "
+                          : " was sheared without a critical state; ") +
+               w.reason;
+  }
+  if (w.reached && !precise) {
+    std::snprintf(text, sizeof text, "%.3g above the target %.3g", *w.mu_star_window_error,
+                  *w.mu_star_error);
+    w.reason += std::string("; mu*'s error bar over the window is ") + text;
   }
   return w;
+}
+
+std::vector<double> RunAnalysis::Impl::window_series(const std::string& name,
+                                                     std::size_t begin) const {
+  std::vector<double> series;
+  series.reserve(shear.size() - std::min(begin, shear.size()));
+  for (std::size_t k = begin; k < shear.size(); ++k) {
+    shear[k].for_each_scalar([&](const char* key, double v) {
+      if (name == key) series.push_back(v);
+    });
+  }
+  return series;
 }
 
 CriticalStateWindow RunAnalysis::critical_state() const {
@@ -365,14 +396,7 @@ AnalysisSummary RunAnalysis::finish() const {
   if (reached) {
     const auto begin = static_cast<std::size_t>(s.window.begin_index);
     for (const std::string& name : averaged_observables()) {
-      std::vector<double> series;
-      series.reserve(m.shear.size() - begin);
-      for (std::size_t k = begin; k < m.shear.size(); ++k) {
-        m.shear[k].for_each_scalar([&](const char* key, double v) {
-          if (name == key) series.push_back(v);
-        });
-      }
-      s.averages[name] = block_average(series).estimate();
+      s.averages[name] = block_average(m.window_series(name, begin)).estimate();
     }
   }
 

@@ -150,6 +150,10 @@ struct StopCriteria {
   /// shear: end once the run's observer declares the critical state (RunObserver::
   /// stage_may_end); the stage's strain is then the cap.
   bool critical_state = false;
+  /// shear with critical_state: end only once mu*'s error bar over the window (3 standard
+  /// errors, block averaged, as the analysis reports it) is at most this. A window the
+  /// detector accepts early, on little data, can hold the peak and be wide.
+  std::optional<double> mu_star_error;
 };
 
 struct Stage {

@@ -424,6 +424,7 @@ class SceneReader {
     StopCriteria until;
     until.kinetic_energy_per_disc = r.number("kinetic_energy_per_disc", NumberRange::positive());
     until.pressure_tolerance = r.number("pressure_tolerance", NumberRange::positive());
+    until.mu_star_error = r.number("mu_star_error", NumberRange::positive());
     if (const json* critical = r.field("critical_state")) {
       if (critical->is_boolean() && critical->get<bool>()) {
         until.critical_state = true;
@@ -645,6 +646,7 @@ json write_stage(const Stage& stage) {
   }
   if (stage.until.pressure_tolerance) until["pressure_tolerance"] = *stage.until.pressure_tolerance;
   if (stage.until.critical_state) until["critical_state"] = true;
+  if (stage.until.mu_star_error) until["mu_star_error"] = *stage.until.mu_star_error;
   if (!until.empty()) out["until"] = std::move(until);
   const auto optional = [&](const char* name, const auto& value) {
     if (value) out[name] = *value;

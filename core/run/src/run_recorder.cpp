@@ -172,7 +172,7 @@ void RunRecorder::on_contact_forces(const ObservableRecord& record,
 }
 
 bool RunRecorder::stage_may_end(const ObservableRecord&) {
-  return impl_->analysis && impl_->analysis->critical_state().reached;
+  return impl_->analysis && impl_->analysis->critical_state().ended_by == "critical_state";
 }
 
 void RunRecorder::finish() {

@@ -39,10 +39,15 @@ struct CriticalStateWindow {
   std::int64_t begin_index = 0;  ///< first record of the window among the shear records
   double sheared_strain = 0;     ///< strain sheared so far (the detector's input)
   double alpha = 0;              ///< level of each test
-  /// With until.critical_state: "critical_state" (the detector ended the shear),
-  /// "strain_cap" (the cap was sheared without one) or "" (still shearing, or not asked).
+  /// With until.critical_state: "critical_state" (the detector ended the shear, with
+  /// mu*'s error bar within mu_star_error when that is set), "strain_cap" (the cap was
+  /// sheared without that) or "" (still shearing, or not asked).
   std::string ended_by;
   std::optional<double> strain_cap;
+  std::optional<double> mu_star_error;  ///< until.mu_star_error, the target
+  /// mu*'s error bar over the window (3 standard errors) when mu_star_error is set and the
+  /// window reached.
+  std::optional<double> mu_star_window_error;
   /// The tests of the window when reached, else of the shortest window tried (empty when
   /// the run is too short for any window).
   std::vector<StationarityTest> tests;

@@ -54,6 +54,9 @@ struct AnalysisOptions {
   /// The shear ends at the critical state (a shear stage's until.critical_state) with this
   /// strain as the cap; the summary then says which ended it. Unset: the strain alone.
   std::optional<double> critical_state_strain_cap;
+  /// until.mu_star_error of that stage: it ends only once mu*'s error bar over the
+  /// window is at most this.
+  std::optional<double> critical_state_mu_star_error;
 };
 
 /// The options a run of this scene is analysed with: the defaults, and the strain cap of
@@ -89,7 +92,7 @@ class RunAnalysis {
   double sheared_strain() const;
   AnalysisSummary finish() const;
   /// Only the critical-state window of finish(): what a stage ending on it asks after each
-  /// record.
+  /// record (it may end when ended_by is "critical_state").
   CriticalStateWindow critical_state() const;
 
   /// What add_contact_forces() accumulated so far, for a checkpoint.

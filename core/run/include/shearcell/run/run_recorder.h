@@ -40,7 +40,8 @@ class RunRecorder : public RunObserver {
   void on_checkpoint(const Snapshot& snapshot) override;
   void on_contact_forces(const ObservableRecord& record,
                          const std::vector<ContactForce>& forces) override;
-  /// The analysis's verdict: true once it declares the critical state (false without one).
+  /// The analysis's verdict: true once it declares the critical state, with mu*'s error
+  /// bar within the stage's until.mu_star_error when that is set (false without one).
   bool stage_may_end(const ObservableRecord& record) override;
   /// Closes the trajectory (idempotent); throws io::IoError if the last flush failed.
   void finish();
