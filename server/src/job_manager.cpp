@@ -162,6 +162,11 @@ std::optional<ServiceError> JobManager::work_limit_error(const Scene& scene,
 
 Result<Submission> JobManager::submit(JobRequest request) {
   const std::string& key = request.idempotency_key;
+  // Parsing and validating (a listed packing can be large) reads no state the lock
+  // guards, so it runs before it and one big scene does not hold every other submission;
+  // its error is answered after the key check, in the order a retry expects.
+  PreparedScene prepared;
+  std::optional<ServiceError> invalid = prepare(request.scene, request.scene_pointer, prepared);
   std::lock_guard submit_lock(submit_mutex_);
   if (!key.empty()) {
     std::shared_ptr<Job> previous;
@@ -179,8 +184,7 @@ Result<Submission> JobManager::submit(JobRequest request) {
     }
   }
   if (auto error = intake_error_now()) return *error;
-  PreparedScene prepared;
-  if (auto error = prepare(request.scene, request.scene_pointer, prepared)) return *error;
+  if (invalid) return *invalid;
   if (free_slots() == 0) return queue_full_error();
   std::shared_ptr<Job> job;
   try {
