@@ -373,13 +373,19 @@ TEST(RunAnalysis, NotReachedSaysWhyAndUsesAllShear) {
   EXPECT_EQ(j["critical_state"]["reason"], s.window.reason);
 }
 
-TEST(RunAnalysis, AShearUntilTheCriticalStateSaysWhatEndedIt) {
+/// One shear stage to `cap` that ends on the critical state.
+Scene shear_until_critical_state(double cap) {
   Scene scene;
   Stage shear;
   shear.kind = StageKind::shear;
-  shear.strain = 0.5;
+  shear.strain = cap;
   shear.until.critical_state = true;
   scene.protocol = {shear};
+  return scene;
+}
+
+TEST(RunAnalysis, AShearUntilTheCriticalStateSaysWhatEndedIt) {
+  const Scene scene = shear_until_critical_state(0.5);
   const AnalysisOptions options = analysis_options_for(scene);
   ASSERT_EQ(options.critical_state_strain_cap, 0.5);
   EXPECT_FALSE(analysis_options_for(Scene{}).critical_state_strain_cap.has_value());
@@ -415,12 +421,7 @@ TEST(RunAnalysis, AShearUntilTheCriticalStateSaysWhatEndedIt) {
 }
 
 TEST(RunAnalysis, AnErrorBarTargetEndsTheShearOnlyOnceMuStarIsThatPrecise) {
-  Scene scene;
-  Stage shear;
-  shear.kind = StageKind::shear;
-  shear.strain = 0.8;
-  shear.until.critical_state = true;
-  scene.protocol = {shear};
+  Scene scene = shear_until_critical_state(0.8);
   const AnalysisOptions plain_options = analysis_options_for(scene);
   scene.protocol[0].until.mu_star_error = 2.5e-4;
   const AnalysisOptions options = analysis_options_for(scene);
