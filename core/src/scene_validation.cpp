@@ -60,13 +60,13 @@ bool boundary_sets(const Boundary& b, BoundaryField field) {
     case BoundaryField::barostat:
       return b.barostat.mass || b.barostat.damping;
     case BoundaryField::aspect_ratio:
-      return b.aspect_ratio != 1.0;
+      return b.aspect_ratio != Boundary{}.aspect_ratio;
     case BoundaryField::wall_disc_radius:
       return b.wall_disc_radius.has_value();
     case BoundaryField::wall_mass:
       return b.wall_mass.has_value();
     case BoundaryField::wall_discs:
-      return b.wall_discs != WallDiscs::uniform;
+      return b.wall_discs != Boundary{}.wall_discs;
   }
   return false;
 }

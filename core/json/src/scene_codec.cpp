@@ -337,7 +337,8 @@ class SceneReader {
     boundary.confining_pressure = r.number("confining_pressure", NumberRange::positive());
     boundary.solid_fraction = r.number("solid_fraction", NumberRange::open(0, 1));
     boundary.box = r.pair("box", NumberRange::positive());
-    boundary.aspect_ratio = r.number("aspect_ratio", NumberRange::positive()).value_or(1.0);
+    boundary.aspect_ratio =
+        r.number("aspect_ratio", NumberRange::positive()).value_or(boundary.aspect_ratio);
     boundary.wall_disc_radius = r.number("wall_disc_radius", NumberRange::positive());
     boundary.wall_mass = r.number("wall_mass", NumberRange::positive());
     boundary.wall_discs = r.choice("wall_discs", {WallDiscs::uniform, WallDiscs::polydisperse})
