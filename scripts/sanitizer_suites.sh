@@ -35,9 +35,12 @@ asan=$root/build-asan
 step "ASan+UBSan configure+build" bash -c "cmake -S . -B '$asan' -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSHEARCELL_SANITIZE=address,undefined -DSHEARCELL_WITH_SERVER=OFF \
   -DSHEARCELL_WERROR='${SHEARCELL_WERROR:-OFF}' >/dev/null && \
-  cmake --build '$asan' -j$jobs --target core_tests json_tests io_tests analysis_tests shearcell \
-  io_frame_writer_helper"
-step "ASan+UBSan tests" ctest --test-dir "$asan" --output-on-failure -j"$jobs" --timeout 900
+  cmake --build '$asan' -j$jobs --target core_tests json_tests io_tests analysis_tests run_tests \
+  shearcell io_frame_writer_helper"
+# Not the install test: it checks packaging (the Release build runs it), and its consumer
+# project would need the sanitizer flags to link the instrumented library.
+step "ASan+UBSan tests" ctest --test-dir "$asan" --output-on-failure -j"$jobs" --timeout 900 \
+  -E install_and_find_package
 
 tsan=$root/build-tsan
 step "TSan configure+build" bash -c "cmake -S . -B '$tsan' -DCMAKE_BUILD_TYPE=RelWithDebInfo \
