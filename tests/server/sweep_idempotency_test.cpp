@@ -75,6 +75,10 @@ TEST_F(SweepIdempotency, TheSameKeySentAtOnceMakesOneSweep) {
   constexpr std::size_t kClients = 6;
   std::vector<int> status(kClients, 0);
   std::vector<std::string> ids(kClients);
+  // One request first: httplib's client keeps function-local static regexes, built by the
+  // first client; built inside the threads, TSan cannot see the (uninstrumented) library's
+  // init guard and reports the threads' reads as a race (tests/sanitizers/tsan.supp).
+  EXPECT_EQ(get_json("/v1/jobs")["jobs"].size(), 0u);
   std::vector<std::thread> clients;
   for (std::size_t i = 0; i < kClients; ++i) {
     clients.emplace_back([&, i] {
