@@ -28,4 +28,8 @@ echo "reproduce_paper.sh: $(( $(date +%s) - start )) s for the study (daemon log
 # mu*_bulk and the shear rate from the jobs' stored trajectories.
 out=docs/data/reproduction
 for ((k = 1; k <= $#; k++)); do [ "${!k}" = --out ] && { j=$((k + 1)); out=${!j}; }; done
-/usr/bin/python3 scripts/studies/reproduction_report.py --data "$out" --check "$data" --markdown
+# A study into its own folder draws its figures there, not over docs/figures' (the main study's).
+figures=docs/figures
+[ "$out" = docs/data/reproduction ] || figures=$out/figures
+/usr/bin/python3 scripts/studies/reproduction_report.py --data "$out" --figures "$figures" \
+  --check "$data" --markdown
