@@ -24,7 +24,7 @@ shearcelld on $url (data in ./data). In another terminal:
   # submit the example scene (256 discs, ~10 s; prints the job, with its id)
   curl --json @api/examples/quick_shear.json $url/v1/jobs
 
-  # or the paper's scene (1024 discs between rough walls, mu_c = 0.5, ~5 min)
+  # or the paper's scene (1024 discs between rough walls, mu_c = 0.5, strain 1, ~2 min)
   curl --json @api/examples/paper_walls.json $url/v1/jobs
 
   # follow it live (one JSON event per line) until it ends

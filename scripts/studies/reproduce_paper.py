@@ -112,7 +112,7 @@ def main():
     if args.mu_star_error is not None and not args.until_critical_state:
         ap.error("--mu-star-error needs --until-critical-state")
     until = ({"critical_state": True,
-              **({"mu_star_error": args.mu_star_error} if args.mu_star_error else {})}
+              **({"mu_star_error": args.mu_star_error} if args.mu_star_error is not None else {})}
              if args.until_critical_state else None)
     seeds = [int(s) for s in args.seeds.split(",") if s]
     values = [float(v) for v in args.values.split(",") if v]

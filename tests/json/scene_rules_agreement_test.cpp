@@ -181,6 +181,23 @@ TEST(SceneRules, CodeBuiltSceneBreakingAShapeRuleIsRefusedWhereJsonIs) {
   EXPECT_EQ(parsed.size(), errors.size() - 1) << describe(parsed);
 }
 
+// JSON cannot spell mu_star_error without a critical_state the codec accepts (it refuses
+// the until first); a scene built in code can, and validate names the field.
+TEST(SceneRules, CodeBuiltMuStarErrorNeedsTheCriticalStateAndAShearStage) {
+  Scene s = built_in_code();
+  s.protocol[2].until.mu_star_error = 0.05;  // the shear stage, critical_state left false
+  s.protocol[0].until.mu_star_error = 0.05;  // a compress stage
+  const std::vector<SceneError> errors = validate(s);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(error_at(errors, "/protocol/2/until/mu_star_error").detail,
+            "needs critical_state: true (the error bar is mu*'s over the critical-state window)");
+  EXPECT_EQ(error_at(errors, "/protocol/0/until/mu_star_error").detail,
+            "not allowed outside a shear stage");
+  s.protocol[2].until.critical_state = true;
+  s.protocol[0].until.mu_star_error.reset();
+  EXPECT_TRUE(validate(s).empty());
+}
+
 TEST(SceneRules, CodeBuiltListedDiscsAndPeriodicBoundary) {
   Scene s;
   s.contact.normal = {NormalModel::linear, 1e4, 0};
