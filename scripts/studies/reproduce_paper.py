@@ -10,7 +10,8 @@ is printed. Nothing is computed here that the service did not report, except the
 over seeds and the fit of those means (the same model as the service's sweep fit).
 
 Resumable, so that the study can run in parts over several sessions: a (geometry, reading,
-seed, mu_c) already in OUT/reproduction.csv with a succeeded job is not run again; new rows
+seed, mu_c, discs, dt_fraction, stop rule) already in OUT/reproduction.csv with a succeeded
+job that reached its window is not run again (a different --strain alone runs nothing anew); new rows
 are added as each sweep ends, and the fits are recomputed from the whole table. q/p against
 strain (every record of the shear, the transient and its peak) goes to OUT/q_over_p_strain.csv.
 
@@ -84,10 +85,21 @@ def shear_scene(prep_id, geometry, strain, reading, dt_fraction, until):
     }
 
 
+def stop_rule(until_critical_state, mu_star_error):
+    """How a shear ended, as a key: fixed strain, the detector, or the detector with an
+    error-bar target. The strain is not part of it: a row that needed a longer shear to
+    reach its window keeps it when the study is resumed with the default --strain."""
+    until = str(until_critical_state) == "True"
+    target = float(mu_star_error) if until and mu_star_error not in (None, "") else None
+    return until, target
+
+
 def row_key(row):
-    """What identifies one sheared run across parts of the study."""
+    """What identifies one sheared run across parts of the study (rows of older parts have
+    no stop-rule columns: they sheared a fixed strain)."""
     return (row["geometry"], row["reading"], int(row["seed"]), float(row["mu_c"]),
-            int(row.get("discs") or 1024), float(row.get("dt_fraction") or 0.02))
+            int(row.get("discs") or 1024), float(row.get("dt_fraction") or 0.02),
+            stop_rule(row.get("until_critical_state"), row.get("mu_star_error_target")))
 
 
 def main():
@@ -129,12 +141,20 @@ def main():
     curve_path = os.path.join(args.out, "q_over_p_strain.csv")
     rows = read_rows(table_path)
     curves = read_rows(curve_path)
+    rule = stop_rule(args.until_critical_state, args.mu_star_error)
+    other_rules = {row_key(r)[-1] for r in rows} - {rule}
+    if other_rules:
+        # One table, one stop rule: the fits average every row of a (geometry, mu_c).
+        sys.exit(f"reproduce_paper: {table_path} holds runs under another stop rule "
+                 f"(until_critical_state, mu_star_error) = {sorted(other_rules, key=str)}, "
+                 f"this run asks {rule}: give it its own --out")
     done = {row_key(r) for r in rows
             if r.get("state") == "succeeded" and str(r.get("reached")) == "True"}
     # A row that did not succeed, or whose shear was too short for a critical state (run it
     # again with a larger --strain), is run again; its old row goes.
     rows = [r for r in rows if row_key(r) in done]
-    todo = {(g, r, s): [v for v in values if (g, r, s, v, args.discs, args.dt_fraction) not in done]
+    todo = {(g, r, s): [v for v in values
+                        if (g, r, s, v, args.discs, args.dt_fraction, rule) not in done]
             for g in geometries for r in readings for s in seeds}
     todo = {k: v for k, v in todo.items() if v}
     if not todo:

@@ -150,11 +150,18 @@ SPEED_BASES = {f"{bc}_mu{mu_c:g}": both(setter(["particles", "count"], 1024),
                                         walls() if bc == "walls" else (lambda s: None),
                                         threshold(mu_c) if mu_c else (lambda s: None))
                for bc in ("le", "walls") for mu_c in (0.5, 0)}
+def default_compression_cap():
+    """The compress stage's default max_steps, as the scene schema states it."""
+    schema_path = os.path.join(os.path.dirname(__file__), "..", "..", "api", "scene.schema.json")
+    with open(schema_path) as f:
+        return json.load(f)["$defs"]["stage_compress"]["properties"]["max_steps"]["default"]
+
+
 def compression_cap(step_factor):
-    """The compression's max_steps (default 2,000,000 at dt_fraction 0.02) times the factor
-    by which a knob shortens the step, so that the cap stays the same physical time: at
-    dt_fraction 0.005 the default cap stopped the compression before it settled."""
-    return setter(["protocol", 0, "max_steps"], int(2_000_000 * max(1.0, step_factor)))
+    """The compression's default max_steps (at dt_fraction 0.02) times the factor by which a
+    knob shortens the step, so that the cap stays the same physical time: at dt_fraction
+    0.005 the default cap stopped the compression before it settled."""
+    return setter(["protocol", 0, "max_steps"], int(default_compression_cap() * max(1.0, step_factor)))
 
 
 SPEED_KNOBS = {

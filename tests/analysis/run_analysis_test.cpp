@@ -396,11 +396,11 @@ TEST(RunAnalysis, AShearUntilTheCriticalStateSaysWhatEndedIt) {
   RunAnalysis capped(options);
   const auto records = synthetic_records(rising, 100, 0.5, 1);
   for (std::size_t k = 0; k + 1 < records.size(); ++k) capped.add_record(records[k]);
-  EXPECT_EQ(capped.critical_state().ended_by, "") << "still shearing";
+  EXPECT_EQ(capped.critical_state().ended_by, StageEnd::not_yet) << "still shearing";
   capped.add_record(records.back());
   const CriticalStateWindow w = capped.critical_state();
   EXPECT_FALSE(w.reached);
-  EXPECT_EQ(w.ended_by, "strain_cap");
+  EXPECT_EQ(w.ended_by, StageEnd::strain_cap);
   EXPECT_EQ(w.reason.rfind("the strain cap 0.5 was sheared without a critical state; ", 0), 0u)
       << w.reason;
   const nlohmann::json j = to_json(capped.finish());
@@ -416,7 +416,7 @@ TEST(RunAnalysis, AShearUntilTheCriticalStateSaysWhatEndedIt) {
                          [](double) { return 0.3; }, 0.002, 0.0};
   for (const auto& r : synthetic_records(steady, 100, 0.4, 2)) flat.add_record(r);
   EXPECT_TRUE(flat.critical_state().reached);
-  EXPECT_EQ(flat.critical_state().ended_by, "critical_state");
+  EXPECT_EQ(flat.critical_state().ended_by, StageEnd::critical_state);
   EXPECT_EQ(to_json(flat.finish())["critical_state"]["until"]["ended_by"], "critical_state");
 }
 
@@ -439,15 +439,16 @@ TEST(RunAnalysis, AnErrorBarTargetEndsTheShearOnlyOnceMuStarIsThatPrecise) {
   for (std::size_t k = 0; k < records.size(); ++k) {
     plain.add_record(records[k]);
     precise.add_record(records[k]);
-    if (!plain_end && plain.critical_state().ended_by == "critical_state") plain_end = k + 1;
+    if (!plain_end && plain.critical_state().ended_by == StageEnd::critical_state)
+      plain_end = k + 1;
     const CriticalStateWindow w = precise.critical_state();
-    if (w.ended_by == "critical_state") {
+    if (w.ended_by == StageEnd::critical_state) {
       precise_end = k + 1;
       error_at_end = w.mu_star_window_error.value();
       break;
     }
     if (w.reached) {
-      EXPECT_EQ(w.ended_by, "") << "reached but not precise: still shearing";
+      EXPECT_EQ(w.ended_by, StageEnd::not_yet) << "reached but not precise: still shearing";
       EXPECT_NE(w.reason.find("above the target 0.00025"), std::string::npos) << w.reason;
       error_before_end = w.mu_star_window_error.value();
     }
@@ -471,7 +472,7 @@ TEST(RunAnalysis, AnErrorBarTargetEndsTheShearOnlyOnceMuStarIsThatPrecise) {
   for (const auto& r : records) unmet.add_record(r);
   const CriticalStateWindow capped = unmet.critical_state();
   EXPECT_TRUE(capped.reached);
-  EXPECT_EQ(capped.ended_by, "strain_cap");
+  EXPECT_EQ(capped.ended_by, StageEnd::strain_cap);
   EXPECT_EQ(capped.reason.rfind(
                 "the strain cap 0.8 was sheared before mu*'s error bar met until.mu_star_error", 0),
             0u)

@@ -93,3 +93,40 @@ def test_check_reads_sigma_xy_and_the_stored_shear_rate(tmp_path):
     assert checked["records"] == int(((strain >= 0.05) & (strain <= 0.2)).sum())
     assert checked["ramp_end_strain"] == pytest.approx(strain[5])  # the loading ramp's end
     assert (checked["profile_slope"], checked["profile_homogeneous"]) == (0.84, False)
+
+
+def _reproduce_paper():
+    import reproduce_paper  # beside reproduction_report; imports the client, not the service
+
+    return reproduce_paper
+
+
+def test_resume_key_tells_stop_rules_apart_but_not_strain_caps():
+    rp = _reproduce_paper()
+    base = {"geometry": "lees_edwards", "reading": "default", "seed": "1", "mu_c": "0.1",
+            "discs": "1024", "dt_fraction": "0.05"}
+    fixed_old = dict(base)  # a row of an older part: no stop-rule columns
+    fixed = dict(base, strain_cap="2.0", until_critical_state="False", mu_star_error_target="")
+    detector = dict(base, strain_cap="2.0", until_critical_state="True", mu_star_error_target="")
+    precise = dict(base, strain_cap="2.0", until_critical_state="True",
+                   mu_star_error_target="0.05")
+    tighter = dict(precise, mu_star_error_target="0.03")
+    assert rp.row_key(fixed_old) == rp.row_key(fixed) == rp.row_key(dict(fixed, strain_cap="1.0"))
+    keys = [rp.row_key(r) for r in (fixed, detector, precise, tighter)]
+    assert len(set(keys)) == 4
+    assert rp.row_key(precise)[-1] == rp.stop_rule(True, 0.05)
+    assert rp.stop_rule(False, 0.05) == (False, None), "a target without the detector is no rule"
+
+
+def test_a_table_of_another_stop_rule_is_refused_before_any_job(tmp_path, monkeypatch, capsys):
+    rp = _reproduce_paper()
+    row = {"geometry": "lees_edwards", "reading": "default", "seed": "1", "mu_c": "0.1",
+           "discs": "1024", "dt_fraction": "0.05", "state": "succeeded", "reached": "True",
+           "until_critical_state": "False"}
+    report.write_rows(str(tmp_path / "reproduction.csv"), [row])
+    monkeypatch.setattr(sys, "argv", ["reproduce_paper.py", "--url", "http://127.0.0.1:9",
+                                      "--out", str(tmp_path), "--until-critical-state",
+                                      "--mu-star-error", "0.05"])
+    with pytest.raises(SystemExit) as stop:
+        rp.main()
+    assert "another stop rule" in str(stop.value) and "own --out" in str(stop.value)

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "scene_fixtures.h"
+#include "shearcell/scene_rules.h"
 
 namespace shearcell::json::testing {
 namespace {
@@ -248,6 +249,17 @@ TEST(SchemaAgreement, NormalModelEnumIsTheLawRegistry) {
   auto doc = walls_scene();
   doc["contact"]["normal"]["model"] = "quadratic";
   EXPECT_TRUE(has_error(errors_of(doc), "/contact/normal/model", "must be one of"));
+}
+
+// The stage cap's default is the engine's (scene_rules.h); scripts read it from the schema
+// (scripts/studies/run_study.py scales it with the step).
+TEST(SchemaAgreement, MaxStepsDefaultIsTheEngines) {
+  const json schema = load_schema();
+  for (const char* stage : {"stage_compress", "stage_relax"}) {
+    const std::string pointer = std::string("/$defs/") + stage + "/properties/max_steps/default";
+    EXPECT_EQ(schema.at(json::json_pointer(pointer)).get<std::int64_t>(), kDefaultMaxSteps)
+        << pointer;
+  }
 }
 
 }  // namespace

@@ -56,6 +56,18 @@ nlohmann::json to_json(const StationarityTest& t) {
 
 }  // namespace
 
+const char* stage_end_name(StageEnd end) {
+  switch (end) {
+    case StageEnd::critical_state:
+      return "critical_state";
+    case StageEnd::strain_cap:
+      return "strain_cap";
+    case StageEnd::not_yet:
+      break;
+  }
+  return nullptr;
+}
+
 nlohmann::json to_json(const AnalysisSummary& s) {
   nlohmann::json averages = nlohmann::json::object();
   for (const auto& [name, e] : s.averages) averages[name] = to_json(e);
@@ -70,10 +82,10 @@ nlohmann::json to_json(const AnalysisSummary& s) {
                              {"alpha", number(s.window.alpha)},
                              {"tests", tests}};
   if (s.window.strain_cap) {
-    critical["until"] = {
-        {"strain_cap", number(*s.window.strain_cap)},
-        {"ended_by",
-         s.window.ended_by.empty() ? nlohmann::json() : nlohmann::json(s.window.ended_by)}};
+    critical["until"] = {{"strain_cap", number(*s.window.strain_cap)},
+                         {"ended_by", s.window.ended_by == StageEnd::not_yet
+                                          ? nlohmann::json()
+                                          : nlohmann::json(stage_end_name(s.window.ended_by))}};
     if (s.window.mu_star_error) {
       critical["until"]["mu_star_error"] = number(*s.window.mu_star_error);
       critical["until"]["mu_star_window_error"] =

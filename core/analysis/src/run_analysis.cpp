@@ -350,9 +350,9 @@ CriticalStateWindow RunAnalysis::Impl::window() const {
   }
   char text[64];
   if (w.reached && precise) {
-    w.ended_by = "critical_state";
+    w.ended_by = StageEnd::critical_state;
   } else if (w.sheared_strain >= *cap * (1 - 1e-9)) {
-    w.ended_by = "strain_cap";
+    w.ended_by = StageEnd::strain_cap;
     std::snprintf(text, sizeof text, "%.4g", *cap);
     w.reason = std::string("the strain cap ") + text +
                (w.reached ? " was sheared before mu*'s error bar met until.mu_star_error; "

@@ -172,7 +172,8 @@ void RunRecorder::on_contact_forces(const ObservableRecord& record,
 }
 
 bool RunRecorder::stage_may_end(const ObservableRecord&) {
-  return impl_->analysis && impl_->analysis->critical_state().ended_by == "critical_state";
+  return impl_->analysis &&
+         impl_->analysis->critical_state().ended_by == analysis::StageEnd::critical_state;
 }
 
 void RunRecorder::finish() {

@@ -31,6 +31,15 @@ struct StationarityTest {
   bool passed = false;  ///< all p-values >= alpha (NaN p: too few independent records)
 };
 
+/// What ended a shear stage with until.critical_state.
+enum class StageEnd {
+  not_yet,         ///< still shearing, or not asked (JSON null)
+  critical_state,  ///< the detector, with mu*'s error bar within mu_star_error when set
+  strain_cap,      ///< the cap was sheared without that
+};
+/// "critical_state", "strain_cap", or nullptr for not_yet.
+const char* stage_end_name(StageEnd end);
+
 struct CriticalStateWindow {
   bool reached = false;
   double strain_begin = 0, strain_end = 0;
@@ -39,10 +48,8 @@ struct CriticalStateWindow {
   std::int64_t begin_index = 0;  ///< first record of the window among the shear records
   double sheared_strain = 0;     ///< strain sheared so far (the detector's input)
   double alpha = 0;              ///< level of each test
-  /// With until.critical_state: "critical_state" (the detector ended the shear, with
-  /// mu*'s error bar within mu_star_error when that is set), "strain_cap" (the cap was
-  /// sheared without that) or "" (still shearing, or not asked).
-  std::string ended_by;
+  /// With until.critical_state, what ended the shear (the summary's until.ended_by).
+  StageEnd ended_by = StageEnd::not_yet;
   std::optional<double> strain_cap;
   std::optional<double> mu_star_error;  ///< until.mu_star_error, the target
   /// mu*'s error bar over the window (3 standard errors) when mu_star_error is set and the

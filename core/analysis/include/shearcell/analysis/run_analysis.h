@@ -92,7 +92,7 @@ class RunAnalysis {
   double sheared_strain() const;
   AnalysisSummary finish() const;
   /// Only the critical-state window of finish(): what a stage ending on it asks after each
-  /// record (it may end when ended_by is "critical_state").
+  /// record (it may end when ended_by is StageEnd::critical_state).
   CriticalStateWindow critical_state() const;
 
   /// What add_contact_forces() accumulated so far, for a checkpoint.
