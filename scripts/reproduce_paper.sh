@@ -5,7 +5,7 @@
 #   ./scripts/reproduce_paper.sh                       # 1024 discs, 12 mu_c, 3 seeds, LE + walls
 #   ./scripts/reproduce_paper.sh --discs 256 --seeds 1 --values 0,0.05,0.1,0.2,0.5,2
 # Tables go to docs/data/reproduction (--out DIR to change); the daemon's data to
-# ${REPRO_DATA:-/tmp/shearcell-reproduction}.
+# ${REPRO_DATA:-/tmp/shearcell-reproduction}; REPRO_WORKERS (default 2) sets its workers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -14,7 +14,7 @@ cmake --build build -j"$(nproc)" >/dev/null
 data=${REPRO_DATA:-/tmp/shearcell-reproduction}
 mkdir -p "$data"
 port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-build/bin/shearcelld --port "$port" --data-dir "$data" --workers 2 >"$data/daemon.log" 2>&1 &
+build/bin/shearcelld --port "$port" --data-dir "$data" --workers "${REPRO_WORKERS:-2}" >"$data/daemon.log" 2>&1 &
 daemon=$!
 trap 'kill "$daemon" 2>/dev/null; wait "$daemon" 2>/dev/null || true' EXIT
 for _ in $(seq 100); do
