@@ -26,6 +26,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "client", "python"))
 from shearcell import Client  # noqa: E402
+from shearcell.errors import ServiceUnavailable  # noqa: E402
 
 import reproduction_report as report  # noqa: E402  (beside this script)
 from reproduction_report import read_rows, write_rows  # noqa: E402
@@ -102,6 +103,18 @@ def row_key(row):
             stop_rule(row.get("until_critical_state"), row.get("mu_star_error_target")))
 
 
+def when_queue_has_room(submit, what):
+    """Calls submit() until the daemon's queue takes it: a study of more jobs than the queue
+    holds (--max-queue) submits each sweep as the earlier ones free their slots."""
+    while True:
+        try:
+            return submit()
+        except ServiceUnavailable as full:
+            wait = full.retry_after or 15
+            print(f"queue full ({full}); {what} waits {wait:.0f} s", flush=True)
+            time.sleep(wait)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--url", default=os.environ.get("SHEARCELL_URL", "http://127.0.0.1:8080"))
@@ -175,10 +188,12 @@ def main():
     prepared = {key: (job.observables(follow=False) or [{}])[-1] for key, job in preps.items()}
     sweeps = {}
     for (g, r, s), todo_values in todo.items():
-        sweeps[(g, r, s)] = client.sweep(
-            shear_scene(preps[(g, s)].id, g, args.strain, r, args.dt_fraction, until),
-            "/contact/rotation_threshold/mu_c", todo_values, seeds=[s],
-            fit="saturating_exponential")
+        sweeps[(g, r, s)] = when_queue_has_room(
+            lambda: client.sweep(
+                shear_scene(preps[(g, s)].id, g, args.strain, r, args.dt_fraction, until),
+                "/contact/rotation_threshold/mu_c", todo_values, seeds=[s],
+                fit="saturating_exponential"),
+            f"the sweep of {g} {r} seed {s}")
     for (g, r, s), sweep in sweeps.items():
         doc = sweep.wait(progress=False)
         for entry in doc["jobs"]:

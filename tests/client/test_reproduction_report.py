@@ -130,3 +130,22 @@ def test_a_table_of_another_stop_rule_is_refused_before_any_job(tmp_path, monkey
     with pytest.raises(SystemExit) as stop:
         rp.main()
     assert "another stop rule" in str(stop.value) and "own --out" in str(stop.value)
+
+
+def test_a_full_queue_makes_the_study_wait_and_retry_not_fail(monkeypatch):
+    rp = _reproduce_paper()
+    from shearcell.errors import ServiceUnavailable
+
+    waits = []
+    monkeypatch.setattr(rp.time, "sleep", waits.append)
+    answers = [ServiceUnavailable("the sweep needs 12 queue slots, 5 are free", retry_after=3),
+               ServiceUnavailable("still full"), "sweep s1"]
+
+    def submit():
+        answer = answers.pop(0)
+        if isinstance(answer, Exception):
+            raise answer
+        return answer
+
+    assert rp.when_queue_has_room(submit, "the sweep of seed 1") == "sweep s1"
+    assert waits == [3, 15], "Retry-After when the daemon gives one, else 15 s"
