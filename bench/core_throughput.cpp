@@ -102,10 +102,11 @@ int main(int argc, char** argv) {
   // 1. Prepare the packing with the scene's stages before its shear stage.
   const bench::PreparedPacking prepared = bench::prepare_packing(scene, engine);
   Stage shear_stage = prepared.shear;
-  const Snapshot packing = replicate(prepared.packing, opt.replicate);
+  const std::size_t discs =
+      prepared.packing.discs.size() * static_cast<std::size_t>(opt.replicate * opt.replicate);
   std::printf("scene %s: %zu discs after %dx%d replication, prepared in %.2f s (%lld steps)\n",
-              scene.name.c_str(), packing.discs.size(), opt.replicate, opt.replicate,
-              prepared.seconds, static_cast<long long>(prepared.steps));
+              scene.name.c_str(), discs, opt.replicate, opt.replicate, prepared.seconds,
+              static_cast<long long>(prepared.steps));
 
   // 2. Time the shear stage, per contact model.
   for (const auto& model : opt.models) {
@@ -122,8 +123,11 @@ int main(int argc, char** argv) {
     if (model == "frictionless") run.contact.tangential.reset();
     std::vector<double> seconds, cpu_seconds;
     for (int r = 0; r < opt.repeat; ++r) {
-      Simulation sim(run, packing, true, engine);
-      RunObserver none;
+      // Replicated afresh and moved in, so that the peak memory is the engine's alone.
+      Simulation sim(run, replicate(prepared.packing, opt.replicate), true, engine);
+      struct Discard : RunObserver {
+        bool wants_snapshots() const override { return false; }
+      } none;
       const auto a = std::chrono::steady_clock::now();
       const std::clock_t cpu_a = std::clock();
       const RunResult res = sim.run(none, cancel);
@@ -138,12 +142,12 @@ int main(int argc, char** argv) {
     }
     const double median = bench::median(seconds);
     const double cpu = bench::median(cpu_seconds);
-    const double work = double(packing.discs.size()) * double(opt.steps);
+    const double work = double(discs) * double(opt.steps);
     std::printf(
         "shearcell %-16s N=%zu steps=%lld threads=%d: median %.3f s of %d (cpu %.3f s, %.3e "
         "per cpu-s), %.3e particle-steps/s\n",
-        model.c_str(), packing.discs.size(), static_cast<long long>(opt.steps), opt.threads, median,
-        opt.repeat, cpu, work / cpu, work / median);
+        model.c_str(), discs, static_cast<long long>(opt.steps), opt.threads, median, opt.repeat,
+        cpu, work / cpu, work / median);
   }
   return 0;
 }

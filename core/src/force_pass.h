@@ -66,6 +66,22 @@ using ForcePassFn = void (*)(DiscState&, NeighborList&, const CellGeometry&, con
 /// The instantiation for these laws and this mode.
 ForcePassFn select_force_pass(const LawParameters& laws, PassMode mode);
 
+/// What a force pass overwrites: the discs' forces, torques and threshold sums, and the
+/// list's springs. Kept aside before a pass and put back after it, they let a record pass
+/// measure the current state and leave it to the bit as it was, holding only these arrays
+/// twice rather than the whole world.
+class PassWrites {
+ public:
+  void keep(const DiscState& d, const NeighborList& list);
+  /// Swaps the kept arrays back in (what the pass wrote ends here, and goes with *this).
+  void put_back(DiscState& d, NeighborList& list);
+
+ private:
+  std::vector<double> fx_, fy_, torque_, normal_sum_, normal_vector_x_, normal_vector_y_,
+      rolling_torque_;
+  PairSprings springs_;
+};
+
 /// Energy stored in the contacts of the listed pairs: normal overlaps and springs.
 double contact_elastic_energy(const DiscState& d, const NeighborList& list,
                               const CellGeometry& geom, const LawParameters& laws);

@@ -99,6 +99,16 @@ struct PairKernel {
     return rest;
   }
 
+  /// Whether pair k's discs touch: operator()'s contact test alone.
+  bool touching(std::size_t k) const {
+    const auto i = static_cast<std::size_t>(pairs.first[k]);
+    const auto j = static_cast<std::size_t>(pairs.second[k]);
+    double dx = d.x[i] - d.x[j], dy = d.y[i] - d.y[j], dvx = 0;
+    geom.nearest_image(dx, dy, dvx);
+    const double r_sum = d.radius[i] + d.radius[j];
+    return dx * dx + dy * dy < r_sum * r_sum;
+  }
+
   /// Evaluates pair k and advances its springs (ends them when the discs separate).
   /// Forced inline: called out of line, the outcome goes through memory for every pair
   /// (half of a full-model step was the call).
@@ -213,7 +223,14 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   const std::size_t n = d.size();
   reset_forces(d, params);
   tally.clear();  // every sum starts afresh; the per-contact buffers keep their capacity
-  if constexpr (Mode == PassMode::record) tally.contacts_of.assign(n, 0);
+  if constexpr (Mode == PassMode::record) {
+    tally.contacts_of.assign(n, 0);
+    // The contact list sized from a count first (output steps only): grown by doubling, a
+    // million discs' list held up to twice its size, and 1.5 times while it grew.
+    std::size_t contacts = 0;
+    for (std::size_t k = 0; k < list.size(); ++k) contacts += kernel.touching(k);
+    if (tally.forces.capacity() < contacts) tally.forces.reserve(contacts + contacts / 32);
+  }
   // Sums in locals and raw pointers, written back once: the same additions in the same
   // order as into the tally and the vectors, without a reload per pair.
   double* const fx = d.fx.data();
@@ -372,9 +389,10 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
 void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                 const LawParameters& params, double dt, PassTally& tally, WorkerTeam* team) {
-  // Output steps are rare: they keep the serial pass, which also lists the contacts.
+  // Output steps are rare: they keep the serial pass, which also lists the contacts. The
+  // threaded gather needs the list's per-disc index (kept while a team runs).
   if constexpr (Mode != PassMode::record) {
-    if (team && team->size() > 1) {
+    if (team && team->size() > 1 && list.has_disc_index()) {
       threaded_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally, *team);
       return;
     }

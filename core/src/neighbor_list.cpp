@@ -129,7 +129,17 @@ void NeighborList::build(const DiscState& discs, const CellGeometry& geom, doubl
   first_ = std::move(new_first);
   second_ = std::move(new_second);
   springs = std::move(carried);
-  index_pairs_by_disc(n);
+  if (index_by_disc_) index_pairs_by_disc(n);
+}
+
+void NeighborList::keep_disc_index(bool keep, std::size_t discs) {
+  index_by_disc_ = keep;
+  if (keep) {
+    index_pairs_by_disc(discs);
+  } else {
+    std::vector<std::int32_t>().swap(disc_start_);
+    std::vector<std::int32_t>().swap(disc_pairs_);
+  }
 }
 
 void NeighborList::index_pairs_by_disc(std::size_t discs) {
@@ -153,11 +163,17 @@ bool NeighborList::stale(double max_displacement, double box_motion) const {
 }
 
 std::vector<ContactSpring> NeighborList::export_springs() const {
+  auto at_rest = [&](std::size_t k) {
+    return springs.xi_t[k] == 0 && springs.xi_r[k] == 0 && !springs.sliding[k] &&
+           !springs.rolling_sliding[k];
+  };
+  // Sized exactly: grown by doubling, a million discs' springs held 1.5 copies at the end.
+  std::size_t active = 0;
+  for (std::size_t k = 0; k < first_.size(); ++k) active += !at_rest(k);
   std::vector<ContactSpring> out;
+  out.reserve(active);
   for (std::size_t k = 0; k < first_.size(); ++k) {
-    if (springs.xi_t[k] == 0 && springs.xi_r[k] == 0 && !springs.sliding[k] &&
-        !springs.rolling_sliding[k])
-      continue;
+    if (at_rest(k)) continue;
     out.push_back({first_[k], second_[k], springs.xi_t[k], springs.xi_r[k], springs.sliding[k],
                    springs.rolling_sliding[k]});
   }
@@ -165,10 +181,17 @@ std::vector<ContactSpring> NeighborList::export_springs() const {
 }
 
 void NeighborList::import_springs(const std::vector<ContactSpring>& list) {
-  std::vector<ContactSpring> sorted(list);
-  std::sort(sorted.begin(), sorted.end(), [](const ContactSpring& a, const ContactSpring& b) {
+  auto pair_order = [](const ContactSpring& a, const ContactSpring& b) {
     return a.i < b.i || (a.i == b.i && a.j < b.j);
-  });
+  };
+  // export_springs() gives them in order: sort (a copy) only a list from elsewhere.
+  std::vector<ContactSpring> sorted_copy;
+  const bool in_order = std::is_sorted(list.begin(), list.end(), pair_order);
+  if (!in_order) {
+    sorted_copy = list;
+    std::sort(sorted_copy.begin(), sorted_copy.end(), pair_order);
+  }
+  const std::vector<ContactSpring>& sorted = in_order ? list : sorted_copy;
   springs.resize(first_.size());
   std::size_t k = 0;
   for (const auto& s : sorted) {

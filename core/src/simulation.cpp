@@ -122,8 +122,8 @@ struct Simulation::Impl {
     initial_force_pass();
   }
 
-  void start_from_packing(const Snapshot& packing, bool fresh_springs) {
-    world.d = packing.discs;
+  void start_from_packing(Snapshot packing, bool fresh_springs) {
+    world.d = std::move(packing.discs);
     world.cell = packing.cell;
     finish_setup(true);
     if (setup_failure) return;
@@ -311,22 +311,33 @@ struct Simulation::Impl {
   }
 
   /// A recording pass over the state as it is, on copies: the pass advances springs.
+  /// A record pass over the current state that leaves the state as it was (the pass would
+  /// advance the springs and overwrite the forces).
+  void record_into(PassTally& out) {
+    PassWrites kept;
+    kept.keep(world.d, world.list);
+    pass_record(world.d, world.list, world.geometry(), laws, times.dt, out, nullptr);
+    kept.put_back(world.d, world.list);
+  }
+
+  /// The same on copies, for a caller that may not touch the world (measure()).
   PassTally record_now() const {
-    NeighborList copy = world.list;
-    DiscState scratch = world.d;
+    NeighborList list = world.list;
+    DiscState discs = world.d;
     PassTally fresh;
-    pass_record(scratch, copy, world.geometry(), laws, times.dt, fresh, nullptr);
+    pass_record(discs, list, world.geometry(), laws, times.dt, fresh, nullptr);
     return fresh;
   }
 
-  /// Makes the tally describe the current state (for outputs outside the schedule).
-  void refresh_tally() { tally = record_now(); }
+  /// Makes the tally describe the current state (for outputs outside the schedule); the
+  /// tally's buffers, the per-contact list above all, keep their capacity.
+  void refresh_tally() { record_into(tally); }
 
   void outputs(RunObserver& obs, bool recorded, double wall_s) {
     const OutputSchedule::Due due = schedule.take_due(recorded, wall_s);
     if (due.observables) emit_observables(obs);
     if (due.frame) emit_frame(obs);
-    if (due.checkpoint) obs.on_checkpoint(snapshot());
+    if (due.checkpoint && obs.wants_snapshots()) obs.on_checkpoint(snapshot());
   }
 
   // ---------------------------------------------------------------- run
@@ -367,6 +378,7 @@ struct Simulation::Impl {
       ~TeamScope() { slot = nullptr; }
     } scope{team};
     team = &workers;
+    world.list.keep_disc_index(workers.size() > 1, world.size());
     obs.on_start(info);
     auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
     const bool fresh = cursor.step == 0 && cursor.observables_written == 0;
@@ -385,7 +397,7 @@ struct Simulation::Impl {
       while (!stages.done(*st, world)) {
         if (auto capped = stages.cap_reached(*st, world)) return ended(RunStatus::failed, capped);
         if (cancel.requested()) {
-          if (options.checkpoint_on_cancel) obs.on_checkpoint(snapshot());
+          if (options.checkpoint_on_cancel && obs.wants_snapshots()) obs.on_checkpoint(snapshot());
           return ended(RunStatus::cancelled);
         }
         const double strain_step = stages.step_strain(st, world, times.dt);
@@ -428,7 +440,7 @@ struct Simulation::Impl {
       }
     }
     obs.on_progress(stages.progress(world, times, seconds(), rate));
-    obs.on_checkpoint(snapshot());
+    if (obs.wants_snapshots()) obs.on_checkpoint(snapshot());
     return ended(RunStatus::succeeded);
   }
 
@@ -452,10 +464,10 @@ Simulation::Simulation(const Scene& scene, EngineOptions options)
   impl_->start_fresh();
 }
 
-Simulation::Simulation(const Scene& scene, const Snapshot& packing, bool fresh_springs,
+Simulation::Simulation(const Scene& scene, Snapshot packing, bool fresh_springs,
                        EngineOptions options)
     : impl_(std::make_unique<Impl>(scene, options)) {
-  impl_->start_from_packing(packing, fresh_springs);
+  impl_->start_from_packing(std::move(packing), fresh_springs);
 }
 
 std::unique_ptr<Simulation> Simulation::resume(const Scene& scene, const Snapshot& checkpoint,

@@ -129,3 +129,48 @@ TEST(Determinism, ThreadCountDoesNotChangeTheRun) {
 
 }  // namespace
 }  // namespace shearcell
+
+namespace shearcell {
+namespace {
+
+// A record outside the output schedule (the one that closes a stage) measures the state
+// with a force pass, which would advance the springs and overwrite the forces: it must
+// leave them as they were. Records on every step, none but the stage ends, and the same
+// without snapshots asked for, end in one state.
+TEST(Determinism, OutputsAndSnapshotsDoNotChangeTheRun) {
+  for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
+    Scene every_step = generated_scene(type, 5);
+    every_step.output.observables_every = Interval{IntervalUnit::steps, 1};
+    Scene stage_ends_only = every_step;
+    stage_ends_only.output.observables_every = Interval{IntervalUnit::steps, 1e12};
+    struct Counter : RunObserver {
+      void on_observables(const ObservableRecord&) override { ++records; }
+      void on_checkpoint(const Snapshot&) override { ++snapshots; }
+      bool wants_snapshots() const override { return wanted; }
+      bool wanted = true;
+      int records = 0, snapshots = 0;
+    };
+    std::uint64_t hashes[3];
+    int records[3], snapshots[3];
+    const Scene* scenes[3] = {&every_step, &stage_ends_only, &stage_ends_only};
+    for (int v = 0; v < 3; ++v) {
+      Simulation sim(*scenes[v]);
+      Counter obs;
+      obs.wanted = v != 2;
+      CancelToken cancel;
+      ASSERT_EQ(sim.run(obs, cancel).status, RunStatus::succeeded);
+      hashes[v] = sim.state_hash();
+      records[v] = obs.records;
+      snapshots[v] = obs.snapshots;
+    }
+    EXPECT_GT(records[0], 1500) << "a record on every step";
+    EXPECT_LE(records[1], 3) << "the start and the two stage ends";
+    EXPECT_EQ(hashes[1], hashes[0]) << to_string(type);
+    EXPECT_EQ(hashes[2], hashes[0]) << to_string(type);
+    EXPECT_EQ(snapshots[1], 1) << "the final state";
+    EXPECT_EQ(snapshots[2], 0) << "not built when not wanted";
+  }
+}
+
+}  // namespace
+}  // namespace shearcell

@@ -85,8 +85,12 @@ class RunObserver {
   virtual void on_progress(const Progress&) {}
   virtual void on_observables(const ObservableRecord&) {}
   virtual void on_frame(const Frame&) {}
-  /// Called on the checkpoint schedule and when a run is cancelled (state is consistent).
+  /// Called on the checkpoint schedule, when a run is cancelled and at its end (state is
+  /// consistent), unless wants_snapshots() says no.
   virtual void on_checkpoint(const Snapshot&) {}
+  /// False when on_checkpoint would drop the snapshot: the engine then does not build one
+  /// (a copy of every disc and spring, a million discs' worth of it at the end of a run).
+  virtual bool wants_snapshots() const { return true; }
   /// Over the critical-state analysis: contact forces of output steps in shear stages.
   virtual void on_contact_forces(const ObservableRecord&, const std::vector<ContactForce>&) {}
   /// Asked after each record of a shear stage with until.critical_state: true ends the
@@ -120,8 +124,8 @@ class Simulation {
   explicit Simulation(const Scene& scene, EngineOptions options = {});
   /// Starts from a prepared packing: the snapshot's discs, springs and cell, with the
   /// protocol (and clock) starting afresh. `fresh_springs` drops the springs (a frame).
-  Simulation(const Scene& scene, const Snapshot& packing, bool fresh_springs,
-             EngineOptions options = {});
+  /// Taken by value: a packing passed as a temporary is moved in, not held twice.
+  Simulation(const Scene& scene, Snapshot packing, bool fresh_springs, EngineOptions options = {});
   /// Resumes a checkpoint of this same scene exactly where it was taken.
   static std::unique_ptr<Simulation> resume(const Scene& scene, const Snapshot& checkpoint,
                                             EngineOptions options = {});
