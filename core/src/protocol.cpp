@@ -69,9 +69,21 @@ std::optional<Failure> StageRunner::cap_reached(const Stage& st, const World& w)
         ", pressure " + message_number(w.held_pressure()) + " for " + message_number(confining());
   if (st.kind == StageKind::compress)
     f.message += ", solid fraction " + message_number(w.solid_fraction());
-  f.hint =
-      "raise max_steps, loosen until.kinetic_energy_per_disc or until.pressure_tolerance, "
-      "or compress without friction (a stage contact override) for a faster start";
+  // The hint names only what can help: a packing already at its pressure is still
+  // settling (slow rearrangements, not a numerical floor), and a stage already without
+  // friction cannot drop it.
+  const bool at_pressure =
+      confining() > 0 && st.kind == StageKind::compress && target_reached(st, w) &&
+      std::abs(w.held_pressure() - confining()) <=
+          st.until.pressure_tolerance.value_or(kDefaultPressureTolerance) * confining();
+  const ContactModel& laws = st.contact ? *st.contact : scene_.contact;
+  const bool frictional = laws.tangential && laws.tangential->mu_static > 0;
+  f.hint = at_pressure ? "the pressure holds its target and the discs are still settling: "
+                         "raise max_steps or loosen until.kinetic_energy_per_disc"
+                       : "raise max_steps, loosen until.kinetic_energy_per_disc or "
+                         "until.pressure_tolerance";
+  if (frictional)
+    f.hint += ", or compress without friction (a stage contact override) for a faster start";
   return f;
 }
 

@@ -94,6 +94,21 @@ TEST(Failures, CompressThatCannotFinishFailsAtItsStepCap) {
   EXPECT_EQ(r.failure->kind, "resource_limit");
   EXPECT_NE(r.failure->message.find("max_steps = 2000"), std::string::npos);
   EXPECT_EQ(r.cursor.stage_step, 2000);
+  // Frictionless already: the hint does not offer to drop the friction.
+  EXPECT_EQ(r.failure->hint.find("without friction"), std::string::npos) << r.failure->hint;
+  EXPECT_EQ(r.failure->hint.find("still settling"), std::string::npos) << "not at its pressure";
+
+  // With friction it does; at its pressure, the packing is said to be still settling.
+  s.contact.tangential = testing::spring(8e3, 25, 0.4, 0.32);
+  s.protocol[0].max_steps = 600000;
+  s.protocol[0].until.kinetic_energy_per_disc = 1e-300;  // never at rest enough
+  Simulation frictional(s);
+  const RunResult at_pressure = frictional.run(none, cancel);
+  ASSERT_EQ(at_pressure.status, RunStatus::failed);
+  const std::string& hint = at_pressure.failure->hint;
+  EXPECT_NE(hint.find("without friction"), std::string::npos) << hint;
+  EXPECT_EQ(hint.rfind("the pressure holds its target and the discs are still settling", 0), 0u)
+      << hint << " / " << at_pressure.failure->message;
 }
 
 }  // namespace
