@@ -310,7 +310,6 @@ struct Simulation::Impl {
     ++cursor.frames_written;
   }
 
-  /// A recording pass over the state as it is, on copies: the pass advances springs.
   /// A record pass over the current state that leaves the state as it was (the pass would
   /// advance the springs and overwrite the forces).
   void record_into(PassTally& out) {

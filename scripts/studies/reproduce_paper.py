@@ -106,13 +106,19 @@ def row_key(row):
 def when_queue_has_room(submit, what):
     """Calls submit() until the daemon's queue takes it: a study of more jobs than the queue
     holds (--max-queue) submits each sweep as the earlier ones free their slots."""
+    waited = 0.0
     while True:
         try:
-            return submit()
+            submitted = submit()
+            if waited:
+                print(f"{what} submitted after {waited:.0f} s in wait for the queue", flush=True)
+            return submitted
         except ServiceUnavailable as full:
             wait = full.retry_after or 15
-            print(f"queue full ({full}); {what} waits {wait:.0f} s", flush=True)
+            if not waited:
+                print(f"queue full ({full}); {what} waits for room", flush=True)
             time.sleep(wait)
+            waited += wait
 
 
 def main():
