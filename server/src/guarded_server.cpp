@@ -167,6 +167,20 @@ void refuse(socket_t sock, int cap) {
                                       "some and retry"));
 }
 
+/// Closes a socket the server has just answered: a close with unread bytes (a request the
+/// reply refused) sends a reset, which can destroy the reply before the client reads it.
+/// So the server ends its side first, then reads what the client had already sent, for at
+/// most 100 ms (a pooled thread is not held longer), and closes.
+void close_after_reply(socket_t sock) {
+  ::shutdown(sock, SHUT_WR);
+  const auto until = Clock::now() + std::chrono::milliseconds(100);
+  char sink[512];
+  while (Clock::now() < until && wait_for(sock, POLLIN, 20) &&
+         ::recv(sock, sink, sizeof sink, MSG_DONTWAIT) > 0) {
+  }
+  ::close(sock);
+}
+
 }  // namespace
 
 // A connection between requests, or handed to the pool with a request's headers.
@@ -274,8 +288,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
   c->address = peer_address(sock);
   if (!admit(c->address)) {
     refuse(sock, limits_.max_connections_per_client);
-    ::shutdown(sock, SHUT_RDWR);
-    ::close(sock);
+    close_after_reply(sock);
     return false;
   }
   c->requests_left = keep_alive_max_count_;

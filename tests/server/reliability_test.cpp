@@ -476,7 +476,14 @@ TEST_F(Reliability, SlowClientsLoseTheirThreadsAndCannotStarveOthers) {
   // A fifth connection from one address is refused at once with a problem.
   std::vector<int> held;
   for (int i = 0; i < 4; ++i) held.push_back(slow_connection("127.0.0.9", service->port()));
+  // Pooled threads admit accepted sockets in any order: let the four be admitted first, so
+  // that the one refused is the fifth (well inside the four's 1 s header deadline).
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const int extra = slow_connection("127.0.0.9", service->port());
+  // Read only once the server has surely refused and closed: its "G" then sat unread on
+  // the server's side, and a close with unread bytes sends a reset that can destroy the
+  // reply before it is read (the server must drain before it closes).
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   pollfd p{extra, POLLIN, 0};
   ASSERT_EQ(::poll(&p, 1, 2000), 1);
   char buf[512] = {};
