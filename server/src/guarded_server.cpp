@@ -167,17 +167,20 @@ void refuse(socket_t sock, int cap) {
                                       "some and retry"));
 }
 
-/// Closes a socket the server has just answered: a close with unread bytes (a request the
-/// reply refused) sends a reset, which can destroy the reply before the client reads it.
-/// So the server ends its side first, then reads what the client had already sent, for at
-/// most 100 ms (a pooled thread is not held longer), and closes.
-void close_after_reply(socket_t sock) {
+/// A lingering close. Closing with unread bytes makes the kernel send a reset, and the
+/// answer in flight can be lost in it: end our side, then read and drop what the client
+/// sends until it pauses for `idle` or `linger` has passed, then close.
+void drain_and_close(socket_t sock, std::chrono::milliseconds linger,
+                     std::chrono::milliseconds idle) {
   ::shutdown(sock, SHUT_WR);
-  const auto until = Clock::now() + std::chrono::milliseconds(100);
-  char sink[512];
-  while (Clock::now() < until && wait_for(sock, POLLIN, 20) &&
-         ::recv(sock, sink, sizeof sink, MSG_DONTWAIT) > 0) {
+  const auto until = Clock::now() + linger;
+  char sink[4096];
+  while (Clock::now() < until) {
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now());
+    if (!wait_for(sock, POLLIN, static_cast<int>(std::min(left, idle).count()))) break;
+    if (::recv(sock, sink, sizeof sink, 0) <= 0) break;
   }
+  ::shutdown(sock, SHUT_RDWR);
   ::close(sock);
 }
 
@@ -264,20 +267,12 @@ void GuardedServer::finish(Connection& c, std::chrono::milliseconds linger) {
     if (it != open_by_address_.end() && --it->second <= 0) open_by_address_.erase(it);
   }
   if (linger.count() > 0) {
-    // Closing with unread bytes makes the kernel send a reset, and a client still sending
-    // its body would lose the answer in it: end our side, then read and drop what the
-    // client still sends, for a bounded time.
-    ::shutdown(c.sock, SHUT_WR);
-    const auto until = Clock::now() + linger;
-    char sink[4096];
-    while (Clock::now() < until) {
-      const auto left = std::chrono::ceil<std::chrono::milliseconds>(until - Clock::now());
-      if (!wait_for(c.sock, POLLIN, static_cast<int>(left.count()))) break;
-      if (::recv(c.sock, sink, sizeof sink, 0) <= 0) break;
-    }
+    // a client still sending its body
+    drain_and_close(c.sock, linger, linger);
+  } else {
+    ::shutdown(c.sock, SHUT_RDWR);
+    ::close(c.sock);
   }
-  ::shutdown(c.sock, SHUT_RDWR);
-  ::close(c.sock);
   c.sock = INVALID_SOCKET;
 }
 
@@ -288,7 +283,9 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
   c->address = peer_address(sock);
   if (!admit(c->address)) {
     refuse(sock, limits_.max_connections_per_client);
-    close_after_reply(sock);
+    // The client's first bytes may be unread; it sends no more once refused, so a pause of
+    // 20 ms ends the drain (a pooled thread is held 100 ms at most).
+    drain_and_close(sock, std::chrono::milliseconds(100), std::chrono::milliseconds(20));
     return false;
   }
   c->requests_left = keep_alive_max_count_;
