@@ -72,10 +72,8 @@ std::optional<Failure> StageRunner::cap_reached(const Stage& st, const World& w)
   // The hint names only what can help: a packing already at its pressure is still
   // settling (slow rearrangements, not a numerical floor), and a stage already without
   // friction cannot drop it.
-  const bool at_pressure =
-      confining() > 0 && st.kind == StageKind::compress && target_reached(st, w) &&
-      std::abs(w.held_pressure() - confining()) <=
-          st.until.pressure_tolerance.value_or(kDefaultPressureTolerance) * confining();
+  const bool at_pressure = st.kind == StageKind::compress && compresses_to_pressure(scene_, st) &&
+                           target_reached(st, w) && pressure_held(st, w);
   const ContactModel& laws = st.contact ? *st.contact : scene_.contact;
   const bool frictional = laws.tangential && laws.tangential->mu_static > 0;
   f.hint = at_pressure ? "the pressure holds its target and the discs are still settling: "
@@ -112,13 +110,16 @@ bool StageRunner::criteria_met(const Stage& st, const World& w) const {
   const auto& u = st.until;
   if (u.kinetic_energy_per_disc && w.kinetic_energy_per_disc() > *u.kinetic_energy_per_disc)
     return false;
+  return pressure_held(st, w);
+}
+
+bool StageRunner::pressure_held(const Stage& st, const World& w) const {
+  const auto& u = st.until;
   double tolerance = u.pressure_tolerance.value_or(0);
   if (st.kind == StageKind::compress && compresses_to_pressure(scene_, st) && !u.pressure_tolerance)
     tolerance = kDefaultPressureTolerance;
-  if (tolerance > 0 && confining() > 0 &&
-      std::abs(w.held_pressure() - confining()) > tolerance * confining())
-    return false;
-  return true;
+  return tolerance <= 0 || confining() <= 0 ||
+         std::abs(w.held_pressure() - confining()) <= tolerance * confining();
 }
 
 bool StageRunner::compress_target_met(const Stage& st, const World& w) const {

@@ -47,6 +47,8 @@ class StageRunner {
   bool target_reached(const Stage& st, const World& w) const;
   bool compression_done(const Stage& st, const World& w);
   bool criteria_met(const Stage& st, const World& w) const;
+  /// The held pressure within the stage's tolerance (true when it asks for none).
+  bool pressure_held(const Stage& st, const World& w) const;
   std::int64_t estimated_stage_steps(const Stage& st, const World& w, StepTimes times) const;
   double confining() const { return scene_.boundary.confining_pressure.value_or(0.0); }
 
