@@ -99,7 +99,9 @@ struct PairKernel {
     return rest;
   }
 
-  /// Whether pair k's discs touch: operator()'s contact test alone.
+  /// Whether pair k's discs touch: operator()'s contact test alone. Kept apart on purpose:
+  /// the kernel sharing it through a returned struct ran 35% slower (2.19e7 -> 1.42e7
+  /// particle-steps per CPU s, full model, 1024 discs, 2026-12-21).
   bool touching(std::size_t k) const {
     const auto i = static_cast<std::size_t>(pairs.first[k]);
     const auto j = static_cast<std::size_t>(pairs.second[k]);
