@@ -100,8 +100,9 @@ struct PairKernel {
   }
 
   /// Whether pair k's discs touch: operator()'s contact test alone. Kept apart on purpose:
-  /// the kernel sharing it through a returned struct ran 35% slower (2.19e7 -> 1.42e7
-  /// particle-steps per CPU s, full model, 1024 discs, 2026-12-21).
+  /// the kernel sharing it through a returned struct was slower in 6 of 6 interleaved
+  /// runs (1.4e7 against 2.2e7 particle-steps per CPU s, full model, 1024 discs,
+  /// 2026-12-21, on a machine that also gives 1.4e7 to unchanged code now and then).
   bool touching(std::size_t k) const {
     const auto i = static_cast<std::size_t>(pairs.first[k]);
     const auto j = static_cast<std::size_t>(pairs.second[k]);
