@@ -141,6 +141,7 @@ class AnalysisFeed : public RunObserver {
   void on_contact_forces(const ObservableRecord& r, const std::vector<ContactForce>& f) override {
     analysis_.add_contact_forces(r, f);
   }
+  bool wants_contact_forces() const override { return true; }
 
  private:
   analysis::RunAnalysis& analysis_;

@@ -93,6 +93,7 @@ class Timed : public RunObserver {
   void on_contact_forces(const ObservableRecord& r, const std::vector<ContactForce>& f) override {
     time([&] { inner_.on_contact_forces(r, f); });
   }
+  bool wants_contact_forces() const override { return inner_.wants_contact_forces(); }
   double seconds = 0, cpu_seconds = 0;
 
  private:

@@ -22,7 +22,13 @@ namespace shearcell {
 enum class PassMode {
   forces,  ///< forces only (most steps)
   virial,  ///< + the contact stress sum (barostat steps)
-  record,  ///< + per-contact forces, fabric, counts (output steps)
+  record,  ///< + the contacts, fabric, counts (output steps)
+  probe,   ///< a record of the current state that writes nothing (outputs outside the schedule)
+};
+
+/// The two discs of one contact of a record (i < j in list order).
+struct ContactEnds {
+  std::int32_t i = 0, j = 0;
 };
 
 /// Sums over the contacts of one pass (all in the units of sum f d, not yet / V).
@@ -31,12 +37,15 @@ struct PassTally {
   double max_overlap_ratio = 0;            ///< max h / R_ij
   std::int32_t worst_i = -1, worst_j = -1;
   double dissipated = 0;  ///< energy the contacts took out of the motion in this step
-  // record mode only
+  // record and probe only
   double fabric[2][2] = {{0, 0}, {0, 0}};  ///< sum n n over free-free contacts
   double overlap_sum = 0;                  ///< sum of h / R_ij over the contacts
   std::int64_t large_overlaps = 0;         ///< contacts with h / R_ij > large_overlap
   std::int64_t free_free = 0, free_wall = 0, sliding = 0;
-  std::vector<std::int32_t> contacts_of;  ///< contacts per disc
+  std::vector<ContactEnds> contacts;  ///< every contact (the rattler count needs no more)
+  /// Set by the caller: fill `forces` too (frames that store contacts, observers of the
+  /// shear's contact forces). A million discs' list is 40 MB; counting needs only the ends.
+  bool list_forces = false;
   std::vector<ContactForce> forces;
 
   // scratch of the threaded pass
@@ -50,7 +59,9 @@ struct PassTally {
   /// Zeroes every sum; the buffers keep their capacity.
   void clear() {
     PassTally fresh;
-    fresh.contacts_of = std::move(contacts_of);
+    fresh.list_forces = list_forces;
+    fresh.contacts = std::move(contacts);
+    fresh.contacts.clear();
     fresh.forces = std::move(forces);
     fresh.forces.clear();
     fresh.pair_outcomes = std::move(pair_outcomes);
@@ -63,24 +74,14 @@ struct PassTally {
 using ForcePassFn = void (*)(DiscState&, NeighborList&, const CellGeometry&, const LawParameters&,
                              double dt, PassTally&, WorkerTeam* team);
 
-/// The instantiation for these laws and this mode.
+/// The instantiation for these laws and this mode (forces, virial or record).
 ForcePassFn select_force_pass(const LawParameters& laws, PassMode mode);
 
-/// What a force pass overwrites: the discs' forces, torques and threshold sums, and the
-/// list's springs. Kept aside before a pass and put back after it, they let a record pass
-/// measure the current state and leave it to the bit as it was, holding only these arrays
-/// twice rather than the whole world.
-class PassWrites {
- public:
-  void keep(const DiscState& d, const NeighborList& list);
-  /// Swaps the kept arrays back in (what the pass wrote ends here, and goes with *this).
-  void put_back(DiscState& d, NeighborList& list);
-
- private:
-  std::vector<double> fx_, fy_, torque_, normal_sum_, normal_vector_x_, normal_vector_y_,
-      rolling_torque_;
-  PairSprings springs_;
-};
+/// A probe measures what a record pass would, from the same kernel and to the same bits,
+/// and leaves the discs and springs as they were: the springs it advances stay local.
+using ProbePassFn = void (*)(const DiscState&, const NeighborList&, const CellGeometry&,
+                             const LawParameters&, double dt, PassTally&);
+ProbePassFn select_probe_pass(const LawParameters& laws);
 
 /// Energy stored in the contacts of the listed pairs: normal overlaps and springs.
 double contact_elastic_energy(const DiscState& d, const NeighborList& list,

@@ -44,12 +44,16 @@ struct DiscInputs {
         inv_mass(d.inv_mass.data()) {}
 };
 
-/// The pair list and its springs, as raw pointers (see DiscInputs).
+/// The pair list and its springs, as raw pointers (see DiscInputs); read-only for a pass
+/// that writes nothing (a probe).
+template <bool Writes>
 struct PairArrays {
+  template <class T>
+  using Ptr = std::conditional_t<Writes, T*, const T*>;
   const std::int32_t *first, *second;
-  double *xi_t, *xi_r;
-  std::uint8_t *sliding, *rolling_sliding;
-  explicit PairArrays(NeighborList& list)
+  Ptr<double> xi_t, xi_r;
+  Ptr<std::uint8_t> sliding, rolling_sliding;
+  explicit PairArrays(std::conditional_t<Writes, NeighborList&, const NeighborList&> list)
       : first(list.first_.data()),
         second(list.second_.data()),
         xi_t(list.springs.xi_t.data()),
@@ -68,17 +72,19 @@ Law law_of_slot(const Block& block) {
     return Law{};
 }
 
-template <class Normal, class Tangential, class Rolling>
+/// Writes: the springs advanced by a pass are stored (false: a probe, they stay local).
+template <class Normal, class Tangential, class Rolling, bool Writes = true>
 struct PairKernel {
   const Normal normal;
   const Tangential tangential;  // copies: a law behind a reference is reloaded per pair
   const Rolling rolling;
   const DiscInputs d;
-  const PairArrays pairs;
+  const PairArrays<Writes> pairs;
   const CellGeometry geom;
   const double dt;
 
-  PairKernel(const LawParameters& params, const DiscState& discs, NeighborList& list,
+  PairKernel(const LawParameters& params, const DiscState& discs,
+             std::conditional_t<Writes, NeighborList&, const NeighborList&> list,
              const CellGeometry& g, double step)
       : normal(Normal::from(params.normal)),
         tangential(law_of_slot<Tangential>(params.tangential)),
@@ -129,13 +135,17 @@ struct PairKernel {
       const double r_ij = d.radius[i] * d.radius[j] / r_sum;
       if constexpr (Tangential::enabled) {
         out.dissipated += tangential.energy(pairs.xi_t[k], r_ij);
-        pairs.xi_t[k] = 0;
-        pairs.sliding[k] = 0;
+        if constexpr (Writes) {
+          pairs.xi_t[k] = 0;
+          pairs.sliding[k] = 0;
+        }
       }
       if constexpr (Rolling::enabled) {
         out.dissipated += rolling.energy(pairs.xi_r[k], r_ij);
-        pairs.xi_r[k] = 0;
-        pairs.rolling_sliding[k] = 0;
+        if constexpr (Writes) {
+          pairs.xi_r[k] = 0;
+          pairs.rolling_sliding[k] = 0;
+        }
       }
       return out;
     }
@@ -156,18 +166,24 @@ struct PairKernel {
     out.dissipated = laws::normal_dissipation(normal, out.f_n, h, r_ij, m_ij, v_n, dt);
     if constexpr (Tangential::enabled) {
       bool slid = false;
-      double lost = 0;
-      out.f_t = tangential.force(pairs.xi_t[k], v_t, r_ij, m_ij, out.f_n, dt, slid, lost);
-      pairs.sliding[k] = slid;
+      double lost = 0, xi = pairs.xi_t[k];
+      out.f_t = tangential.force(xi, v_t, r_ij, m_ij, out.f_n, dt, slid, lost);
+      if constexpr (Writes) {
+        pairs.xi_t[k] = xi;
+        pairs.sliding[k] = slid;
+      }
       out.sliding = slid;
       out.dissipated += lost;
     }
     if constexpr (Rolling::enabled) {
       bool rolled = false;
-      double lost = 0;
+      double lost = 0, xi = pairs.xi_r[k];
       const double v_r = r_ij * (d.omega[i] - d.omega[j]);
-      const double f_r = rolling.force(pairs.xi_r[k], v_r, r_ij, m_ij, out.f_n, dt, rolled, lost);
-      pairs.rolling_sliding[k] = rolled;
+      const double f_r = rolling.force(xi, v_r, r_ij, m_ij, out.f_n, dt, rolled, lost);
+      if constexpr (Writes) {
+        pairs.xi_r[k] = xi;
+        pairs.rolling_sliding[k] = rolled;
+      }
       out.dissipated += lost;
       out.tau_roll = r_ij * f_r;  // tau_i = R_ij (n x f_r)_z, tau_j = -tau_i
     }
@@ -219,27 +235,47 @@ inline void reset_forces(DiscState& d, const LawParameters& params) {
   params.threshold.reset_sums(d);
 }
 
+/// What a pass of this mode may write: a probe reads the discs and the list only.
+template <PassMode Mode>
+struct PassTarget {
+  using Discs = DiscState;
+  using List = NeighborList;
+};
+template <>
+struct PassTarget<PassMode::probe> {
+  using Discs = const DiscState;
+  using List = const NeighborList;
+};
+
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
-void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
-                 const LawParameters& params, double dt, PassTally& tally) {
-  const PairKernel<Normal, Tangential, Rolling> kernel(params, d, list, geom, dt);
-  const std::size_t n = d.size();
-  reset_forces(d, params);
+void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>::List& list,
+                 const CellGeometry& geom, const LawParameters& params, double dt,
+                 PassTally& tally) {
+  constexpr bool writes = Mode != PassMode::probe;
+  constexpr bool records = Mode == PassMode::record || Mode == PassMode::probe;
+  const PairKernel<Normal, Tangential, Rolling, writes> kernel(params, d, list, geom, dt);
+  if constexpr (writes) reset_forces(d, params);
   tally.clear();  // every sum starts afresh; the per-contact buffers keep their capacity
-  if constexpr (Mode == PassMode::record) {
-    tally.contacts_of.assign(n, 0);
-    // The contact list sized from a count first (output steps only): grown by doubling, a
+  if constexpr (records) {
+    // The contact lists sized from a count first (output steps only): grown by doubling, a
     // million discs' list held up to twice its size, and 1.5 times while it grew.
     std::size_t contacts = 0;
     for (std::size_t k = 0; k < list.size(); ++k) contacts += kernel.touching(k);
-    if (tally.forces.capacity() < contacts) tally.forces.reserve(contacts + contacts / 32);
+    const std::size_t room = contacts + contacts / 32;
+    if (tally.contacts.capacity() < contacts) tally.contacts.reserve(room);
+    if (tally.list_forces && tally.forces.capacity() < contacts) tally.forces.reserve(room);
   }
   // Sums in locals and raw pointers, written back once: the same additions in the same
   // order as into the tally and the vectors, without a reload per pair.
-  double* const fx = d.fx.data();
-  double* const fy = d.fy.data();
-  double* const torque = d.torque.data();
-  const laws::ThresholdSums sums = params.threshold.sums(d);
+  [[maybe_unused]] auto* const fx = d.fx.data();
+  [[maybe_unused]] auto* const fy = d.fy.data();
+  [[maybe_unused]] auto* const torque = d.torque.data();
+  [[maybe_unused]] const laws::ThresholdSums sums = [&] {
+    if constexpr (writes)
+      return params.threshold.sums(d);
+    else
+      return laws::ThresholdSums{};
+  }();
   const std::int32_t* const first = list.first_.data();
   const std::int32_t* const second = list.second_.data();
   const std::size_t pairs = list.size();
@@ -253,15 +289,17 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     if (!o.touching) continue;
     const auto i = static_cast<std::size_t>(first[k]);
     const auto j = static_cast<std::size_t>(second[k]);
-    fx[i] += o.fx;
-    fy[i] += o.fy;
-    fx[j] -= o.fx;
-    fy[j] -= o.fy;
-    sums.add(i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
-    sums.add(j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
-    if constexpr (Tangential::enabled || Rolling::enabled) {
-      torque[i] += o.torque_i;
-      torque[j] += o.torque_j;
+    if constexpr (writes) {
+      fx[i] += o.fx;
+      fy[i] += o.fy;
+      fx[j] -= o.fx;
+      fy[j] -= o.fy;
+      sums.add(i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+      sums.add(j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+      if constexpr (Tangential::enabled || Rolling::enabled) {
+        torque[i] += o.torque_i;
+        torque[j] += o.torque_j;
+      }
     }
     if (may_exceed(o, max_ratio) && o.overlap_ratio > max_ratio) {
       max_ratio = o.overlap_ratio;
@@ -275,11 +313,9 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
       }
       virial.add(o);
     }
-    if constexpr (Mode == PassMode::record) {
+    if constexpr (records) {
       tally.overlap_sum += o.overlap_ratio;
       tally.large_overlaps += o.overlap_ratio > diagnostic_limits::large_overlap;
-      ++tally.contacts_of[i];
-      ++tally.contacts_of[j];
       if (d.kind[i] == DiscKind::free && d.kind[j] == DiscKind::free) {
         ++tally.free_free;
         tally.fabric[0][0] += o.nx * o.nx;
@@ -290,8 +326,10 @@ void serial_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
         ++tally.free_wall;
       }
       tally.sliding += o.sliding;
-      tally.forces.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), o.f_n,
-                              o.f_t, o.tau_roll, static_cast<std::uint8_t>(o.sliding)});
+      tally.contacts.push_back({first[k], second[k]});
+      if (tally.list_forces)
+        tally.forces.push_back(
+            {first[k], second[k], o.f_n, o.f_t, o.tau_roll, static_cast<std::uint8_t>(o.sliding)});
     }
   }
   virial.close_part();
@@ -394,6 +432,7 @@ void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                 const LawParameters& params, double dt, PassTally& tally, WorkerTeam* team) {
   // Output steps are rare: they keep the serial pass, which also lists the contacts. The
   // threaded gather needs the list's per-disc index (kept while a team runs).
+  static_assert(Mode != PassMode::probe, "a probe has its own signature: probe_pass");
   if constexpr (Mode != PassMode::record) {
     if (team && team->size() > 1 && list.has_disc_index()) {
       threaded_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally, *team);
@@ -401,6 +440,17 @@ void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     }
   }
   serial_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally);
+}
+
+/// pick.template operator()<Normal, Tangential, Rolling>() for the stage's laws.
+template <class Normal, class Pick>
+auto pick_laws(const LawParameters& p, Pick&& pick) {
+  auto with_tangential = [&]<class Tangential>() {
+    return p.has_rolling ? pick.template operator()<Normal, Tangential, laws::Rolling>()
+                         : pick.template operator()<Normal, Tangential, laws::NoRolling>();
+  };
+  return p.has_tangential ? with_tangential.template operator()<laws::Tangential>()
+                          : with_tangential.template operator()<laws::NoTangential>();
 }
 
 template <class Normal, class Tangential, class Rolling>
@@ -412,20 +462,10 @@ ForcePassFn pick_mode(PassMode mode) {
       return &force_pass<Normal, Tangential, Rolling, PassMode::virial>;
     case PassMode::record:
       return &force_pass<Normal, Tangential, Rolling, PassMode::record>;
+    case PassMode::probe:
+      return nullptr;  // select_probe_pass_in
   }
   return nullptr;
-}
-
-template <class Normal, class Tangential>
-ForcePassFn pick_rolling(const LawParameters& p, PassMode mode) {
-  return p.has_rolling ? pick_mode<Normal, Tangential, laws::Rolling>(mode)
-                       : pick_mode<Normal, Tangential, laws::NoRolling>(mode);
-}
-
-template <class Normal>
-ForcePassFn pick_tangential(const LawParameters& p, PassMode mode) {
-  return p.has_tangential ? pick_rolling<Normal, laws::Tangential>(p, mode)
-                          : pick_rolling<Normal, laws::NoTangential>(p, mode);
 }
 
 template <class Normal>
@@ -455,7 +495,19 @@ double elastic_energy(const Normal& normal, const DiscState& d, const NeighborLi
 template <class List>
 ForcePassFn select_force_pass_in(const LawParameters& laws, PassMode mode) {
   return List::visit(laws.normal.model, [&](auto law) {
-    return force_pass_detail::pick_tangential<decltype(law)>(laws, mode);
+    return force_pass_detail::pick_laws<decltype(law)>(laws, [&]<class N, class T, class R>() {
+      return force_pass_detail::pick_mode<N, T, R>(mode);
+    });
+  });
+}
+
+/// The probe for these laws, the normal law looked up in the table List.
+template <class List>
+ProbePassFn select_probe_pass_in(const LawParameters& laws) {
+  return List::visit(laws.normal.model, [&](auto law) {
+    return force_pass_detail::pick_laws<decltype(law)>(laws, []<class N, class T, class R>() {
+      return static_cast<ProbePassFn>(&force_pass_detail::serial_pass<N, T, R, PassMode::probe>);
+    });
   });
 }
 

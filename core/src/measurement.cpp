@@ -26,26 +26,29 @@ double bulk_band_margin(double wall_disc_radius, double mean_diameter) {
 }
 
 double coordination_without_rattlers(const DiscState& discs,
-                                     const std::vector<ContactForce>& contacts) {
+                                     const std::vector<ContactEnds>& contacts) {
   const std::size_t n = discs.size();
-  // Contacts of each disc (CSR), so that removing a rattler visits only its own contacts.
-  std::vector<std::size_t> start(n + 1, 0);
+  // Contacts of each disc (CSR, 32-bit: a million discs' graph in 25 MB), so that
+  // removing a rattler visits only its own contacts.
+  std::vector<std::uint32_t> start(n + 1, 0);
   for (const auto& c : contacts) {
     ++start[static_cast<std::size_t>(c.i) + 1];
     ++start[static_cast<std::size_t>(c.j) + 1];
   }
   for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1), partner(start[n]);
+  std::vector<std::int32_t> partner(start[n]);
+  // Filled with start[i] as disc i's cursor, which leaves it at start[i + 1]; shifted back.
   for (const auto& c : contacts) {
-    const auto a = static_cast<std::size_t>(c.i), b = static_cast<std::size_t>(c.j);
-    partner[fill[a]++] = b;
-    partner[fill[b]++] = a;
+    partner[start[static_cast<std::size_t>(c.i)]++] = c.j;
+    partner[start[static_cast<std::size_t>(c.j)]++] = c.i;
   }
-  std::vector<int> degree(n);
+  for (std::size_t i = n; i > 0; --i) start[i] = start[i - 1];
+  start[0] = 0;
+  std::vector<std::int32_t> degree(n);
   std::vector<std::uint8_t> removed(n, 0);
   std::vector<std::size_t> pending;  // free discs with fewer than 2 contacts
   for (std::size_t i = 0; i < n; ++i) {
-    degree[i] = static_cast<int>(start[i + 1] - start[i]);
+    degree[i] = static_cast<std::int32_t>(start[i + 1] - start[i]);
     if (discs.kind[i] == DiscKind::free && degree[i] < 2) {
       removed[i] = 1;
       pending.push_back(i);
@@ -55,7 +58,7 @@ double coordination_without_rattlers(const DiscState& discs,
     const std::size_t i = pending.back();
     pending.pop_back();
     for (std::size_t s = start[i]; s < start[i + 1]; ++s) {
-      const std::size_t j = partner[s];
+      const auto j = static_cast<std::size_t>(partner[s]);
       if (removed[j]) continue;
       if (--degree[j] < 2 && discs.kind[j] == DiscKind::free) {
         removed[j] = 1;
@@ -145,7 +148,7 @@ ObservableRecord measure_observables(const DiscState& d, const CellState& cell,
   const double nf = n_free > 0 ? double(n_free) : 1.0;
   r.coordination = double(2 * tally.free_free + tally.free_wall) / nf;
   r.coordination_free = double(2 * tally.free_free) / nf;
-  r.coordination_no_rattlers = coordination_without_rattlers(d, tally.forces);
+  r.coordination_no_rattlers = coordination_without_rattlers(d, tally.contacts);
   r.solid_fraction = free_area / volume;
   r.solid_fraction_bulk = r.solid_fraction;
   if (ctx.boundary == BoundaryType::walls) {

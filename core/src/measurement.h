@@ -40,6 +40,6 @@ double bulk_band_margin(double wall_disc_radius, double mean_diameter);
 
 /// Coordination after repeatedly removing free discs with fewer than two contacts.
 double coordination_without_rattlers(const DiscState& discs,
-                                     const std::vector<ContactForce>& contacts);
+                                     const std::vector<ContactEnds>& contacts);
 
 }  // namespace shearcell

@@ -53,6 +53,8 @@ struct Simulation::Impl {
   // stage configuration (derived, not state)
   LawParameters laws;
   ForcePassFn pass_forces = nullptr, pass_virial = nullptr, pass_record = nullptr;
+  ProbePassFn pass_probe = nullptr;
+  bool observer_reads_contact_forces = false;  ///< RunObserver::wants_contact_forces, per run
   SpinSettings spin;
   double shear_target_rate = 0;
 
@@ -158,6 +160,8 @@ struct Simulation::Impl {
     pass_forces = select_force_pass(laws, PassMode::forces);
     pass_virial = select_force_pass(laws, PassMode::virial);
     pass_record = select_force_pass(laws, PassMode::record);
+    pass_probe = select_probe_pass(laws);
+    list_forces_for_readers();
     spin.torque_active = laws.makes_torque();
     spin.spin_any = spin.torque_active || std::any_of(d().omega.begin(), d().omega.end(),
                                                       [](double w) { return w != 0; });
@@ -169,6 +173,14 @@ struct Simulation::Impl {
         pressure && (kind == StageKind::shear || kind == StageKind::relax || compress_held));
     shear_target_rate =
         st && kind == StageKind::shear ? stages.shear_rate(*st, world.mean_diameter) : 0.0;
+  }
+
+  /// Records list every contact's forces only for someone who reads them: frames that store
+  /// contacts, and an observer of the shear's contact forces.
+  void list_forces_for_readers() {
+    const Stage* st = stages.stage();
+    const bool shear = st && st->kind == StageKind::shear;
+    tally.list_forces = scene.output.fields.contacts || (shear && observer_reads_contact_forces);
   }
 
   /// One-time changes when a stage begins (not repeated on resume).
@@ -310,21 +322,16 @@ struct Simulation::Impl {
     ++cursor.frames_written;
   }
 
-  /// A record pass over the current state that leaves the state as it was (the pass would
-  /// advance the springs and overwrite the forces).
-  void record_into(PassTally& out) {
-    PassWrites kept;
-    kept.keep(world.d, world.list);
-    pass_record(world.d, world.list, world.geometry(), laws, times.dt, out, nullptr);
-    kept.put_back(world.d, world.list);
+  /// A record of the current state that leaves it as it was (a record pass would advance
+  /// the springs and overwrite the forces); `out` keeps its buffers' capacity.
+  void record_into(PassTally& out) const {
+    pass_probe(world.d, world.list, world.geometry(), laws, times.dt, out);
   }
 
-  /// The same on copies, for a caller that may not touch the world (measure()).
+  /// The same into a fresh tally, for measure().
   PassTally record_now() const {
-    NeighborList list = world.list;
-    DiscState discs = world.d;
     PassTally fresh;
-    pass_record(discs, list, world.geometry(), laws, times.dt, fresh, nullptr);
+    record_into(fresh);
     return fresh;
   }
 
@@ -378,6 +385,8 @@ struct Simulation::Impl {
     } scope{team};
     team = &workers;
     world.list.keep_disc_index(workers.size() > 1, world.size());
+    observer_reads_contact_forces = obs.wants_contact_forces();
+    list_forces_for_readers();
     obs.on_start(info);
     auto seconds = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
     const bool fresh = cursor.step == 0 && cursor.observables_written == 0;

@@ -70,6 +70,7 @@ class ForwardingObserver : public RunObserver {
   void on_contact_forces(const ObservableRecord& r, const std::vector<ContactForce>& f) override {
     recorder_.on_contact_forces(r, f);
   }
+  bool wants_contact_forces() const override { return recorder_.wants_contact_forces(); }
   bool stage_may_end(const ObservableRecord& r) override { return recorder_.stage_may_end(r); }
 
   std::optional<std::int64_t> nonfinite_step() const { return nonfinite_step_; }

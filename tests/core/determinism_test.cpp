@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "measurement.h"
 #include "scene_factory.h"
 #include "shearcell/simulation.h"
 
@@ -170,6 +171,50 @@ TEST(Determinism, OutputsAndSnapshotsDoNotChangeTheRun) {
     EXPECT_EQ(snapshots[1], 1) << "the final state";
     EXPECT_EQ(snapshots[2], 0) << "not built when not wanted";
   }
+}
+
+// The shear's contact forces are listed for an observer that reads them and not for one
+// that does not (a million discs' list is 40 MB); the run, and the rattler-free coordination
+// counted from the contacts' ends, are the same either way.
+TEST(Determinism, ContactForcesAreListedOnlyForAnObserverThatReadsThem) {
+  struct ForceReader : RunObserver {
+    void on_observables(const ObservableRecord& r) override {
+      last_no_rattlers = r.coordination_no_rattlers;
+    }
+    void on_contact_forces(const ObservableRecord& r, const std::vector<ContactForce>& f) override {
+      ++calls;
+      listed += f.size();
+      std::vector<ContactEnds> ends;
+      for (const ContactForce& c : f) ends.push_back({c.i, c.j});
+      if (reads) {
+        EXPECT_EQ(coordination_without_rattlers(sim->discs(), ends), r.coordination_no_rattlers);
+      }
+    }
+    bool wants_contact_forces() const override { return reads; }
+    bool reads = true;
+    const Simulation* sim = nullptr;
+    int calls = 0;
+    std::size_t listed = 0;
+    double last_no_rattlers = 0;
+  };
+  const Scene scene = generated_scene(BoundaryType::lees_edwards, 5);
+  std::uint64_t hashes[2];
+  ForceReader readers[2];
+  for (int v = 0; v < 2; ++v) {
+    Simulation sim(scene);
+    readers[v].reads = v == 0;
+    readers[v].sim = &sim;
+    CancelToken cancel;
+    ASSERT_EQ(sim.run(readers[v], cancel).status, RunStatus::succeeded);
+    hashes[v] = sim.state_hash();
+  }
+  EXPECT_GT(readers[0].calls, 3);
+  EXPECT_EQ(readers[1].calls, readers[0].calls) << "called either way, on every shear record";
+  EXPECT_GT(readers[0].listed, std::size_t(readers[0].calls) * 40) << "64 discs, z > 1";
+  EXPECT_EQ(readers[1].listed, 0u);
+  EXPECT_EQ(hashes[1], hashes[0]);
+  EXPECT_GT(readers[0].last_no_rattlers, 2.0);
+  EXPECT_EQ(readers[1].last_no_rattlers, readers[0].last_no_rattlers);
 }
 
 }  // namespace

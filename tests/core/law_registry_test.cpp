@@ -62,6 +62,7 @@ TEST(LawRegistry, ARegisteredToyLawGetsItsOwnForcePass) {
   const ForcePassFn pass = select_force_pass_in<ToyLaws>(laws, PassMode::record);
   ASSERT_NE(pass, nullptr);
   PassTally tally;
+  tally.list_forces = true;
   pass(pair.d, pair.list, pair.geom, laws, 1e-4, tally, nullptr);
   // n points from j to i: disc 0 is pushed to -x, disc 1 to +x, by k h^2.
   EXPECT_NEAR(pair.d.fx[0], -1e4 * h * h, 1e-9);
@@ -69,6 +70,8 @@ TEST(LawRegistry, ARegisteredToyLawGetsItsOwnForcePass) {
   EXPECT_EQ(pair.d.fy[0], 0.0);
   ASSERT_EQ(tally.forces.size(), 1u);
   EXPECT_NEAR(tally.forces[0].normal_force, 1e4 * h * h, 1e-9);
+  ASSERT_EQ(tally.contacts.size(), 1u);
+  EXPECT_EQ(tally.contacts[0].i + tally.contacts[0].j, 1);
   EXPECT_NEAR(contact_elastic_energy_in<ToyLaws>(pair.d, pair.list, pair.geom, laws),
               1e4 * h * h * h / 3, 1e-12);
   // The same pair under the linear law of the same table: k h, so the dispatch is by model.

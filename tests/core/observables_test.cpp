@@ -161,7 +161,7 @@ TEST(Coordination, RattlersAreRemovedRepeatedly) {
   // A triangle 0-1-2 with a dangling chain 0-3-4 and a loose disc 5.
   DiscState d;
   for (int k = 0; k < 6; ++k) d.add(0, 0, 0.5, 1.0, DiscKind::free);
-  std::vector<ContactForce> contacts = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {3, 4}};
+  std::vector<ContactEnds> contacts = {{0, 1}, {1, 2}, {2, 0}, {0, 3}, {3, 4}};
   EXPECT_NEAR(coordination_without_rattlers(d, contacts), 2.0, 1e-12);
   // A wall disc never counts as a rattler: a chain ending on a wall stays.
   d.kind[4] = DiscKind::bottom_wall;

@@ -91,8 +91,10 @@ class RunObserver {
   /// False when on_checkpoint would drop the snapshot: the engine then does not build one
   /// (a copy of every disc and spring, a million discs' worth of it at the end of a run).
   virtual bool wants_snapshots() const { return true; }
-  /// Over the critical-state analysis: contact forces of output steps in shear stages.
+  /// Over the critical-state analysis: contact forces of output steps in shear stages,
+  /// listed only when wants_contact_forces() says so (a million discs' list is 40 MB).
   virtual void on_contact_forces(const ObservableRecord&, const std::vector<ContactForce>&) {}
+  virtual bool wants_contact_forces() const { return false; }
   /// Asked after each record of a shear stage with until.critical_state: true ends the
   /// stage at that record. The engine knows no analysis; run::RunRecorder answers from it.
   virtual bool stage_may_end(const ObservableRecord&) { return false; }

@@ -171,6 +171,10 @@ void RunRecorder::on_contact_forces(const ObservableRecord& record,
   if (m.downstream) m.downstream->on_contact_forces(record, forces);
 }
 
+bool RunRecorder::wants_contact_forces() const {
+  return impl_->analysis || (impl_->downstream && impl_->downstream->wants_contact_forces());
+}
+
 bool RunRecorder::stage_may_end(const ObservableRecord&) {
   return impl_->analysis &&
          impl_->analysis->critical_state().ended_by == analysis::StageEnd::critical_state;

@@ -40,6 +40,8 @@ class RunRecorder : public RunObserver {
   void on_checkpoint(const Snapshot& snapshot) override;
   void on_contact_forces(const ObservableRecord& record,
                          const std::vector<ContactForce>& forces) override;
+  /// For the analysis's force histograms, or a downstream that reads them.
+  bool wants_contact_forces() const override;
   /// The analysis's verdict: true once it declares the critical state, with mu*'s error
   /// bar within the stage's until.mu_star_error when that is set (false without one).
   bool stage_may_end(const ObservableRecord& record) override;
