@@ -381,7 +381,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     const auto [begin, end] = slice(n, t, parts);
     for (std::size_t i = begin; i < end; ++i) {
       double fx = 0, fy = 0, tq = 0, w[4] = {0, 0, 0, 0};
-      d.normal_sum[i] = 0;
+      if (params.threshold.enabled) d.normal_sum[i] = 0;
       if (params.threshold.normal_vector) d.normal_vector_x[i] = d.normal_vector_y[i] = 0;
       if (params.threshold.rolling_apart) d.rolling_torque[i] = 0;
       for (auto s = list.disc_start_[i]; s < list.disc_start_[i + 1]; ++s) {

@@ -104,7 +104,12 @@ RotationThreshold reading(double mu_c) {
 TEST(ThresholdReadings, TheFirstPassIsTheSameWhateverTheReading) {
   const OnePass free_disc = pinched_spinning_disc(std::nullopt);
   ASSERT_LT(free_disc.torque, 0);  // the neighbours resist the spin
-  ASSERT_GT(free_disc.normal_sum, 0);
+  EXPECT_EQ(free_disc.normal_sum, 0.0) << "no threshold in the scene: S_i is not summed";
+  const OnePass never_blocks = pinched_spinning_disc(reading(0));
+  EXPECT_EQ(never_blocks.torque, free_disc.torque);
+  EXPECT_FALSE(never_blocks.blocked);
+  EXPECT_NEAR(never_blocks.normal_sum, 2 * 1e4 * std::pow(0.05, 1.5) * std::sqrt(0.25), 1e-6)
+      << "two Hertz contacts of overlap 0.05 (less what the pushed discs moved), R_ij = 0.25";
   RotationThreshold r = reading(0);
   r.torque = ThresholdTorque::sliding_only;
   const OnePass split = pinched_spinning_disc(r);
@@ -128,7 +133,7 @@ TEST(ThresholdReadings, MagnitudeOfSumCancelsOppositeContacts) {
 TEST(ThresholdReadings, LeverRijHalvesTheResistanceOfEqualDiscs) {
   // Equal discs: R_ij = R_i / 2. A mu_c with mu_c R_i S = 1.5 |T| blocks with lever R_i and
   // not with R_ij (0.75 |T|).
-  const OnePass ref = pinched_spinning_disc(std::nullopt);
+  const OnePass ref = pinched_spinning_disc(reading(0));  // mu_c = 0 never blocks
   RotationThreshold r = reading(1.5 * std::abs(ref.torque) / (0.5 * ref.normal_sum));
   EXPECT_TRUE(pinched_spinning_disc(r).blocked);
   r.lever = ThresholdLever::R_ij;

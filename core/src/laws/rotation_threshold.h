@@ -25,7 +25,7 @@ namespace shearcell::laws {
 /// the reading does not need the sum) and the reading's flags by value: through the
 /// vectors and the policy, each store would make the compiler reload them.
 struct ThresholdSums {
-  double* normal_sum;
+  double* normal_sum;       ///< null without a threshold: nothing is summed
   double* normal_vector_x;  ///< null unless magnitude_of_sum
   double* normal_vector_y;
   double* rolling_torque;  ///< null unless sliding_only (with rolling)
@@ -34,6 +34,7 @@ struct ThresholdSums {
   /// The sums of one contact on `disc`: sign +1 for i, -1 for j (the opposite force).
   void add(std::size_t disc, double sign, double f_n, double nx, double ny, double r_ij,
            double tau_roll) const {
+    if (!normal_sum) return;
     const double weighted = lever_r_ij ? r_ij * f_n : f_n;
     normal_sum[disc] += weighted;
     if (normal_vector_x) {
@@ -77,8 +78,11 @@ struct ThresholdPolicy {
            to_string(reading.reset) + ")";
   }
 
-  /// Zeroes the sums of one pass (S_i is always summed; the others when the reading needs them).
+  /// Zeroes the sums of one pass: S_i whenever a threshold acts (a scene without one sums
+  /// nothing and S_i keeps the zeros DiscState starts with), the others when the reading
+  /// needs them.
   void reset_sums(DiscState& d) const {
+    if (!enabled) return;
     std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
     if (normal_vector) {
       d.normal_vector_x.assign(d.size(), 0.0);
@@ -120,7 +124,8 @@ struct ThresholdPolicy {
 };
 
 inline ThresholdSums ThresholdPolicy::sums(DiscState& d) const {
-  return {d.normal_sum.data(), normal_vector ? d.normal_vector_x.data() : nullptr,
+  return {enabled ? d.normal_sum.data() : nullptr,
+          normal_vector ? d.normal_vector_x.data() : nullptr,
           normal_vector ? d.normal_vector_y.data() : nullptr,
           rolling_apart ? d.rolling_torque.data() : nullptr, lever_r_ij};
 }
