@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The paper's mu_c study through shearcelld and the Python client.
 
-For each geometry (Lees-Edwards, walls) and seed: one preparation job compresses a fresh
+For each geometry (Lees-Edwards, walls, walls_polydisperse: walls of discs with the
+grains' radii, rougher than the paper's row of mean-radius discs) and seed: one preparation job compresses a fresh
 packing (frictionless, to sigma_conf and rest); then one sweep over mu_c starts every
 value from that packing (`particles.from_job`) and shears it. The table (one row per
 geometry, reading, mu_c and seed, with the critical-state means and their error bars)
@@ -46,7 +47,9 @@ CONTACT = {
     "rolling": {"stiffness": 2.0e3, "damping": 10.0, "mu_static": 0.1, "mu_dynamic": 0.08},
 }
 BOUNDARY = {"lees_edwards": {"type": "lees_edwards", "confining_pressure": 1.0},
-            "walls": {"type": "walls", "confining_pressure": 1.0}}
+            "walls": {"type": "walls", "confining_pressure": 1.0},
+            "walls_polydisperse": {"type": "walls", "confining_pressure": 1.0,
+                                   "wall_discs": "polydisperse"}}
 
 
 def preparation(geometry, discs, seed, dt_fraction):
@@ -71,7 +74,7 @@ def shear_scene(prep_id, geometry, strain, reading, dt_fraction, until):
     contact = copy.deepcopy(CONTACT)
     contact["rotation_threshold"] = {"mu_c": 0.0, **READINGS[reading]}
     boundary = dict(BOUNDARY[geometry])
-    if geometry == "walls":  # the packing brings its walls
+    if boundary["type"] == "walls":  # the packing brings its walls
         boundary = {"type": "walls", "confining_pressure": 1.0}
     return {
         "name": f"paper-{geometry}-{reading}",
@@ -151,7 +154,7 @@ def main():
     readings = [r for r in args.readings.split(",") if r]
     for g in geometries:
         if g not in BOUNDARY:
-            sys.exit(f"reproduce_paper: unknown geometry {g!r} (lees_edwards, walls)")
+            sys.exit(f"reproduce_paper: unknown geometry {g!r} ({', '.join(BOUNDARY)})")
     for r in readings:
         if r not in READINGS:
             sys.exit(f"reproduce_paper: unknown reading {r!r} ({', '.join(READINGS)})")

@@ -174,7 +174,7 @@ def fits(means):
 def profile(summary, geometry):
     """The profile the analysis judges homogeneity on (walls: the translation between
     frames; Lees-Edwards: the velocity profile), from a job's summary."""
-    if geometry == "walls" and summary.get("translation_profile"):
+    if geometry.startswith("walls") and summary.get("translation_profile"):
         return summary["translation_profile"]
     return summary.get("velocity_profile") or {}
 
@@ -377,7 +377,7 @@ def main():
         worst = max(abs(number(c["mu_star_bulk_file"]) - number(c["mu_star_bulk_service"]))
                     for c in checked.values())
         walls = [abs(number(c["mu_star_wall_service"]) - number(c["mu_star_bulk_file"]))
-                 for c in checked.values() if c["geometry"] == "walls"]
+                 for c in checked.values() if c["geometry"].startswith("walls")]
         on_ramp = [c["job_id"] for c in checked.values()
                    if number(c.get("ramp_end_strain")) > starts[c["job_id"]] + 1e-9]
         print(f"windows that start on the loading ramp: {len(on_ramp)} {' '.join(on_ramp)}")

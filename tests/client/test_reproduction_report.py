@@ -118,6 +118,20 @@ def test_resume_key_tells_stop_rules_apart_but_not_strain_caps():
     assert rp.stop_rule(False, 0.05) == (False, None), "a target without the detector is no rule"
 
 
+def test_rough_walls_are_a_geometry_of_their_own_prepared_with_polydisperse_wall_discs():
+    rp = _reproduce_paper()
+    prep = rp.preparation("walls_polydisperse", 1024, 1, 0.05)
+    assert prep["boundary"] == {"type": "walls", "confining_pressure": 1.0,
+                                "wall_discs": "polydisperse"}
+    assert "pressure_tolerance" not in prep["protocol"][0]["until"], "walls hold sigma_conf"
+    shear = rp.shear_scene("jprep", "walls_polydisperse", 2.0, "default", 0.05, None)
+    assert shear["boundary"] == {"type": "walls", "confining_pressure": 1.0}, \
+        "the packing brings its wall discs"
+    assert shear["name"] == "paper-walls_polydisperse-default"
+    summary = {"translation_profile": {"slope": 0.97, "rms": 0.01, "homogeneous": True}}
+    assert report.profile(summary, "walls_polydisperse") == report.profile(summary, "walls")
+
+
 def test_a_table_of_another_stop_rule_is_refused_before_any_job(tmp_path, monkeypatch, capsys):
     rp = _reproduce_paper()
     row = {"geometry": "lees_edwards", "reading": "default", "seed": "1", "mu_c": "0.1",
