@@ -199,6 +199,23 @@ TEST(CriticalStateDetector, TheWindowStartsAfterTheLoadingRampHasRisen) {
   EXPECT_GE(reached, 5);  // the rule moves the start; it does not refuse short runs
 }
 
+TEST(CriticalStateDetector, TheFirstShearRecordIsNeverInTheWindowHoweverNoisyTheRun) {
+  // As the 1024-disc walls runs at mu_c = 0: the first record is the packing before the
+  // shear (q/p = 0.06), the next already at the level 0.39, and one record's scatter 0.12:
+  // the level less three scatters, 0.03, lies below the packing's own q/p.
+  SyntheticSeries s{flat_e, flat_p, [](double) { return 0.39; }, 0.12, 0.5};
+  int reached = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    auto rec = synthetic_records(s, 80, 0.32, 900 + seed);
+    rec.front().q_over_p = 0.06;  // the packing's q/p, without noise
+    const CriticalStateWindow w = detect_critical_state(rec, 0.32);
+    if (!w.reached) continue;
+    ++reached;
+    EXPECT_GE(w.begin_index, 1) << "seed " << seed << ": the unsheared packing is in the window";
+  }
+  EXPECT_GE(reached, 8);
+}
+
 TEST(CriticalStateDetector, WindowStraddlingAPeakIsRejected) {
   // q rises to a peak at 0.5 and falls back symmetrically: the whole run's slope is zero.
   SyntheticSeries s{flat_e, flat_p, [](double x) { return 0.3 + 0.1 * (1 - std::abs(2 * x - 1)); },

@@ -269,12 +269,14 @@ CriticalStateWindow detect_critical_state(std::span<const ObservableRecord> reco
   // The loading ramp from the isotropic state is not part of the critical state, even
   // when it is too short for the tests to see in noisy data (a few records of a 0.3-strain
   // window): the window starts once q/p has first reached its level in the reference window
-  // (its mean less three times one record's scatter: a flat noisy run loses its first
-  // record to this rule 0.1% of the time).
+  // (its mean less three times one record's scatter). The first shear record is the foot
+  // of the ramp (the packing before the shear, or the ramp's first step) and never in the
+  // window, whatever the scatter: with walls at 1024 discs one record's scatter of q/p
+  // (0.11) put that level at the isotropic packing's 0.06 itself.
   double reference_q = 0;
   for (std::size_t k = k_ref; k < n; ++k) reference_q += values[2][k];
   reference_q /= static_cast<double>(n - k_ref);
-  std::size_t k_loaded = 0;
+  std::size_t k_loaded = std::min<std::size_t>(1, k_max);
   while (k_loaded < k_max && values[2][k_loaded] < reference_q - 3 * noise[2].sigma) ++k_loaded;
 
   // Longest first: the first start that passes gives the longest stationary window.
