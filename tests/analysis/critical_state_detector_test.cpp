@@ -199,21 +199,28 @@ TEST(CriticalStateDetector, TheWindowStartsAfterTheLoadingRampHasRisen) {
   EXPECT_GE(reached, 5);  // the rule moves the start; it does not refuse short runs
 }
 
-TEST(CriticalStateDetector, TheFirstShearRecordIsNeverInTheWindowHoweverNoisyTheRun) {
-  // As the 1024-disc walls runs at mu_c = 0: the first record is the packing before the
-  // shear (q/p = 0.06), the next already at the level 0.39, and one record's scatter 0.12:
-  // the level less three scatters, 0.03, lies below the packing's own q/p.
-  SyntheticSeries s{flat_e, flat_p, [](double) { return 0.39; }, 0.12, 0.5};
+TEST(CriticalStateDetector, ARampThatEndsAfterTheLatestStartLeavesNoWindowYet) {
+  // As the 1024-disc walls runs stopped by until.critical_state: a record every 0.004 of
+  // strain from the unsheared packing (q/p 0.06) at strain 0, q/p at its level 0.38 from
+  // the next record on, scatter 0.046. At strain 0.3 the only start of a 0.3 window is the
+  // packing itself: no window yet. One more record and the window starts after it.
+  SyntheticSeries s{flat_e, flat_p, [](double) { return 0.38; }, 0.046, 0.5};
   int reached = 0;
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
-    auto rec = synthetic_records(s, 80, 0.32, 900 + seed);
-    rec.front().q_over_p = 0.06;  // the packing's q/p, without noise
-    const CriticalStateWindow w = detect_critical_state(rec, 0.32);
-    if (!w.reached) continue;
-    ++reached;
-    EXPECT_GE(w.begin_index, 1) << "seed " << seed << ": the unsheared packing is in the window";
+    auto rec = synthetic_records(s, 77, 0.308, 900 + seed);
+    for (std::size_t k = 0; k < rec.size(); ++k) rec[k].strain = 0.004 * static_cast<double>(k);
+    rec.front().q_over_p = 0.06;
+    const std::vector<ObservableRecord> at_03(rec.begin(), rec.end() - 1);  // to strain 0.3
+    const CriticalStateWindow early = detect_critical_state(at_03, 0.3);
+    EXPECT_FALSE(early.reached) << "seed " << seed << ": a window from the unsheared packing";
+    EXPECT_NE(early.reason.find("loading ramp"), std::string::npos) << early.reason;
+    const CriticalStateWindow later = detect_critical_state(rec, 0.304);
+    reached += later.reached;
+    if (later.reached) {
+      EXPECT_GE(later.begin_index, 1) << "seed " << seed;
+    }
   }
-  EXPECT_GE(reached, 8);
+  EXPECT_GE(reached, 5);  // not refused for good: the window comes with the next record
 }
 
 TEST(CriticalStateDetector, WindowStraddlingAPeakIsRejected) {

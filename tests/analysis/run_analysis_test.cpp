@@ -216,7 +216,7 @@ TEST(RunAnalysis, VelocityProfileOfALinearShearFlow) {
   ASSERT_TRUE(s.window.reached) << s.window.reason;
   const VelocityProfile& v = s.velocity_profile;
   EXPECT_EQ(v.over, "critical_state");
-  EXPECT_EQ(v.frames, 19) << "20 shear frames, the first at the first record: not in the window";
+  EXPECT_EQ(v.frames, 20);
   ASSERT_EQ(v.y_over_l.size(), 20u);
   for (std::size_t k = 0; k < v.y_over_l.size(); ++k) {
     EXPECT_NEAR(v.y_over_l[k], (static_cast<double>(k) + 0.5) / 20.0, 1e-12);

@@ -269,15 +269,22 @@ CriticalStateWindow detect_critical_state(std::span<const ObservableRecord> reco
   // The loading ramp from the isotropic state is not part of the critical state, even
   // when it is too short for the tests to see in noisy data (a few records of a 0.3-strain
   // window): the window starts once q/p has first reached its level in the reference window
-  // (its mean less three times one record's scatter). The first shear record is the foot
-  // of the ramp (the packing before the shear, or the ramp's first step) and never in the
-  // window, whatever the scatter: with walls at 1024 discs one record's scatter of q/p
-  // (0.11) put that level at the isotropic packing's 0.06 itself.
+  // (its mean less three times one record's scatter). A ramp that has not ended by the
+  // latest start of a long enough window leaves no window yet: a run stopped by
+  // until.critical_state at the first strain that allows one (0.3) had only its unsheared
+  // first record (q/p 0.06) to start from, and took it.
   double reference_q = 0;
   for (std::size_t k = k_ref; k < n; ++k) reference_q += values[2][k];
   reference_q /= static_cast<double>(n - k_ref);
-  std::size_t k_loaded = std::min<std::size_t>(1, k_max);
-  while (k_loaded < k_max && values[2][k_loaded] < reference_q - 3 * noise[2].sigma) ++k_loaded;
+  const double loaded_level = reference_q - 3 * noise[2].sigma;
+  std::size_t k_loaded = 0;
+  while (k_loaded <= k_max && values[2][k_loaded] < loaded_level) ++k_loaded;
+  if (k_loaded > k_max) {
+    w.reason = "the loading ramp (q/p below " + fmt(loaded_level) +
+               ") lasts past the latest start of a " + fmt(min_strain) +
+               "-strain window: shear further";
+    return w;
+  }
 
   // Longest first: the first start that passes gives the longest stationary window.
   const std::size_t candidates = static_cast<std::size_t>(std::max(options.max_candidates, 2));
