@@ -161,8 +161,7 @@ struct Simulation::Impl {
     pass_virial = select_force_pass(laws, PassMode::virial);
     pass_record = select_force_pass(laws, PassMode::record);
     pass_probe = select_probe_pass(laws);
-    // Without a threshold no pass sums S_i: it reads zero, not a former stage's sums.
-    if (!laws.threshold.enabled) std::fill(d().normal_sum.begin(), d().normal_sum.end(), 0.0);
+    laws.threshold.begin_stage(d());
     list_forces_for_readers();
     spin.torque_active = laws.makes_torque();
     spin.spin_any = spin.torque_active || std::any_of(d().omega.begin(), d().omega.end(),

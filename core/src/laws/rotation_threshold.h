@@ -91,6 +91,12 @@ struct ThresholdPolicy {
     if (rolling_apart) d.rolling_torque.assign(d.size(), 0.0);
   }
 
+  /// Once per stage: without a threshold no pass sums S_i, so it reads zero rather than a
+  /// former stage's sums.
+  void begin_stage(DiscState& d) const {
+    if (!enabled) std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
+  }
+
   /// Where a pass adds the sums of its contacts (raw pointers: see ThresholdSums).
   ThresholdSums sums(DiscState& d) const;
 
