@@ -167,9 +167,12 @@ def compression_cap(step_factor):
 SPEED_KNOBS = {
     "dt": ("dt_fraction", [0.1, 0.05, 0.01, 0.005],
            lambda v: both(setter(["integration", "dt_fraction"], v), compression_cap(0.02 / v))),
-    # The linear springs' periods set the step: it shortens as sqrt(factor).
+    # The linear springs' periods set the step: it shortens as sqrt(factor). A stiffer
+    # packing also settles for longer in physical time (walls at x10 rearranged past the
+    # scaled cap at 1024 discs, docs/speed-accuracy.md), so above x1 the cap is 4 times
+    # more; a cap only stops a compression, so rows that settled before it do not change.
     "k": ("stiffness x", [0.01, 0.1, 10],
-          lambda v: both(stiffness_level(v), compression_cap(v ** 0.5))),
+          lambda v: both(stiffness_level(v), compression_cap(v ** 0.5 * (4 if v > 1 else 1)))),
     "I": ("I", [1e-2, 3e-3, 3e-4, 1e-4], lambda v: setter(["protocol", 1, "inertial_number"], v)),
     "N": ("N", [256, 4096], lambda v: setter(["particles", "count"], v)),
 }
