@@ -4,6 +4,7 @@
 // architecture.md "Model only what a scene requires").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -48,13 +49,21 @@ struct PassTally {
   bool list_forces = false;
   std::vector<ContactForce> forces;
 
-  // scratch of the threaded pass
-  struct PairForces {
-    bool touching;
-    double fx, fy, torque_i, torque_j, f_n, dx, dy, nx, ny, r_ij, tau_roll;
+  // scratch of the threaded pass: per thread, its slice's contacts in list order
+  struct Contact {
+    std::int32_t i, j;
+    double fx, fy, torque_i, torque_j, f_n, nx, ny, r_ij, tau_roll;
   };
-  std::vector<PairForces> pair_outcomes;
-  std::vector<double> disc_virial;
+  struct alignas(64) Slice {        // a cache line of its own: no false sharing between threads
+    std::vector<Contact> contacts;  ///< in list order
+    std::vector<Contact> crossing;  ///< those whose second disc a later thread owns
+    std::vector<std::array<double, 4>> virial_parts;  ///< each first disc's, in list order
+    std::size_t disc_begin = 0, disc_end = 0;         ///< the discs the thread owns
+    std::size_t pair_begin = 0, pair_end = 0;         ///< the pairs whose first disc it owns
+    double dissipated = 0, max_ratio = 0;
+    std::int64_t worst = -1;  ///< pair of max_ratio
+  };
+  std::vector<Slice> slices;
 
   /// Zeroes every sum; the buffers keep their capacity.
   void clear() {
@@ -64,8 +73,7 @@ struct PassTally {
     fresh.contacts.clear();
     fresh.forces = std::move(forces);
     fresh.forces.clear();
-    fresh.pair_outcomes = std::move(pair_outcomes);
-    fresh.disc_virial = std::move(disc_virial);
+    fresh.slices = std::move(slices);
     *this = std::move(fresh);
   }
 };

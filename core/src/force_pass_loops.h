@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -219,12 +220,18 @@ struct VirialSum {
     part[1][0] += o.fy * o.dx;
     part[1][1] += o.fy * o.dy;
   }
-  void close_part() {
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
-        total[a][b] += part[a][b];
-        part[a][b] = 0;
-      }
+  void close_part() { add_part(take_part()); }
+  /// The part summed so far, and a fresh one (a thread's parts, added later in order).
+  std::array<double, 4> take_part() {
+    const std::array<double, 4> out = {part[0][0], part[0][1], part[1][0], part[1][1]};
+    part[0][0] = part[0][1] = part[1][0] = part[1][1] = 0;
+    return out;
+  }
+  void add_part(const std::array<double, 4>& p) {
+    total[0][0] += p[0];
+    total[0][1] += p[1];
+    total[1][0] += p[2];
+    total[1][1] += p[3];
   }
 };
 
@@ -340,101 +347,164 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
   tally.worst_j = worst_j;
 }
 
-/// The same pass on a team: pairs are evaluated in slices, then each disc gathers its pairs
-/// in ascending order (NeighborList::disc_pairs_), the order of the serial pass.
+/// Splits the discs and the pairs between the `parts` threads of a team: thread t owns the
+/// discs [disc_begin, disc_end) and the pairs whose first disc it owns (the list is sorted
+/// by first disc), about an equal share of the pairs each. A low index owns more pairs
+/// (its partners come after it), so equal shares of the discs would give the first thread
+/// three quarters of the pairs of a packing in random order.
+inline void share_out(const NeighborList& list, std::size_t discs,
+                      std::vector<PassTally::Slice>& slices) {
+  const int parts = static_cast<int>(slices.size());
+  std::size_t disc = 0;
+  for (int t = 0; t < parts; ++t) {
+    PassTally::Slice& s = slices[static_cast<std::size_t>(t)];
+    s.disc_begin = disc;
+    if (t + 1 == parts) {
+      disc = discs;
+    } else {
+      const std::size_t k = slice(list.size(), t + 1, parts).first;  // the share's end
+      disc = k < list.size() ? std::max(disc, static_cast<std::size_t>(list.first_[k])) : discs;
+    }
+    s.disc_end = disc;
+    auto first_pair_of = [&](std::size_t d) {
+      return static_cast<std::size_t>(
+          std::lower_bound(list.first_.begin(), list.first_.end(), static_cast<std::int32_t>(d)) -
+          list.first_.begin());
+    };
+    s.pair_begin = first_pair_of(s.disc_begin);
+    s.pair_end = t + 1 == parts ? list.size() : first_pair_of(s.disc_end);
+  }
+}
+
+/// The same pass on a team, to the bit. Each thread evaluates a slice of the pairs and lists
+/// its contacts in order (PassTally::Slice); then each thread adds, for the discs it owns,
+/// every listed contact in list order: for each disc, the additions of the serial pass in
+/// its order. The virial's parts are summed in the serial order by the caller.
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
 void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                    const LawParameters& params, double dt, PassTally& tally, WorkerTeam& team) {
-  const PairKernel<Normal, Tangential, Rolling> kernel(params, d, list, geom, dt);
-  const std::size_t pairs = list.size(), n = d.size();
-  tally.clear();
-  auto& outcome = tally.pair_outcomes;
-  outcome.resize(pairs);
+  const std::size_t n = d.size();
   const int parts = team.size();
-  std::vector<double> ratio(static_cast<std::size_t>(parts), 0.0);
-  std::vector<std::size_t> worst(static_cast<std::size_t>(parts), pairs);
-  std::vector<double> dissipated(static_cast<std::size_t>(parts), 0.0);
+  tally.clear();
+  auto& slices = tally.slices;
+  slices.resize(static_cast<std::size_t>(parts));
+  share_out(list, n, slices);
+  const PairKernel<Normal, Tangential, Rolling> shared_kernel(params, d, list, geom, dt);
   team.run([&](int t) {
-    const auto [begin, end] = slice(pairs, t, parts);
-    auto& r = ratio[static_cast<std::size_t>(t)];
-    auto& lost = dissipated[static_cast<std::size_t>(t)];
+    // A copy of its own: through the captured reference, every store of a contact would
+    // make the compiler reload the laws and the arrays (1.75 times the serial pass's time).
+    const auto kernel = shared_kernel;
+    PassTally::Slice& mine = slices[static_cast<std::size_t>(t)];
+    auto& contacts = mine.contacts;
+    auto& crossing = mine.crossing;
+    contacts.clear();
+    crossing.clear();
+    mine.virial_parts.clear();
+    const std::size_t begin = mine.pair_begin, end = mine.pair_end;
+    const auto owned_end = static_cast<std::int32_t>(mine.disc_end);
+    double dissipated = 0, max_ratio = 0;  // in locals: the tally is written once
+    std::int64_t worst = -1;
+    VirialSum virial;
+    std::int32_t current_first = begin < end ? list.first_[begin] : 0;
     for (std::size_t k = begin; k < end; ++k) {
       const PairOutcome o = kernel(k);
-      lost += o.dissipated;
-      outcome[k] = {o.touching, o.fx, o.fy, o.torque_i, o.torque_j, o.f_n,
-                    o.dx,       o.dy, o.nx, o.ny,       o.r_ij,     o.tau_roll};
-      if (o.touching && may_exceed(o, r) && o.overlap_ratio > r) {
-        r = o.overlap_ratio;
-        worst[static_cast<std::size_t>(t)] = k;
+      dissipated += o.dissipated;
+      if (!o.touching) continue;
+      const std::int32_t i = list.first_[k], j = list.second_[k];
+      const PassTally::Contact c = {i,     j,    o.fx, o.fy,   o.torque_i, o.torque_j,
+                                    o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll};
+      contacts.push_back(c);
+      if (j >= owned_end) crossing.push_back(c);
+      if (may_exceed(o, max_ratio) && o.overlap_ratio > max_ratio) {
+        max_ratio = o.overlap_ratio;
+        worst = static_cast<std::int64_t>(k);
+      }
+      if constexpr (Mode != PassMode::forces) {
+        if (i != current_first) {
+          mine.virial_parts.push_back(virial.take_part());
+          current_first = i;
+        }
+        virial.add(o);
       }
     }
+    if constexpr (Mode != PassMode::forces) mine.virial_parts.push_back(virial.take_part());
+    mine.dissipated = dissipated;
+    mine.max_ratio = max_ratio;
+    mine.worst = worst;
   });
   if (params.threshold.normal_vector) {  // every entry is written below
     d.normal_vector_x.resize(n);
     d.normal_vector_y.resize(n);
   }
   if (params.threshold.rolling_apart) d.rolling_torque.resize(n);
-  auto& part = tally.disc_virial;
-  if constexpr (Mode != PassMode::forces) part.resize(4 * n);  // every entry is written below
-  const laws::ThresholdSums sums = params.threshold.sums(d);
+  const laws::ThresholdSums shared_sums = params.threshold.sums(d);
   team.run([&](int t) {
-    const auto [begin, end] = slice(n, t, parts);
-    for (std::size_t i = begin; i < end; ++i) {
-      double fx = 0, fy = 0, tq = 0, w[4] = {0, 0, 0, 0};
-      if (params.threshold.enabled) d.normal_sum[i] = 0;
-      if (params.threshold.normal_vector) d.normal_vector_x[i] = d.normal_vector_y[i] = 0;
-      if (params.threshold.rolling_apart) d.rolling_torque[i] = 0;
-      for (auto s = list.disc_start_[i]; s < list.disc_start_[i + 1]; ++s) {
-        const auto k = static_cast<std::size_t>(list.disc_pairs_[static_cast<std::size_t>(s)]);
-        const PassTally::PairForces& o = outcome[k];
-        if (!o.touching) continue;
-        const bool first = static_cast<std::size_t>(list.first_[k]) == i;
-        sums.add(i, first ? 1.0 : -1.0, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
-        if (first) {
-          fx += o.fx;
-          fy += o.fy;
-          tq += o.torque_i;
-          if constexpr (Mode != PassMode::forces) {
-            w[0] += o.fx * o.dx;
-            w[1] += o.fx * o.dy;
-            w[2] += o.fy * o.dx;
-            w[3] += o.fy * o.dy;
-          }
-        } else {
-          fx -= o.fx;
-          fy -= o.fy;
-          tq += o.torque_j;
-        }
-      }
-      d.fx[i] = fx;
-      d.fy[i] = fy;
-      d.torque[i] = Tangential::enabled || Rolling::enabled ? tq : 0.0;
-      if constexpr (Mode != PassMode::forces) std::copy(w, w + 4, &part[4 * i]);
+    const laws::ThresholdSums sums = shared_sums;  // a copy of its own, as the kernel above
+    const PassTally::Slice& mine = slices[static_cast<std::size_t>(t)];
+    const std::size_t begin = mine.disc_begin, end = mine.disc_end;
+    double* const fx = d.fx.data();
+    double* const fy = d.fy.data();
+    double* const torque = d.torque.data();
+    std::fill(fx + begin, fx + end, 0.0);
+    std::fill(fy + begin, fy + end, 0.0);
+    std::fill(torque + begin, torque + end, 0.0);
+    if (sums.normal_sum) std::fill(sums.normal_sum + begin, sums.normal_sum + end, 0.0);
+    if (sums.normal_vector_x) {
+      std::fill(sums.normal_vector_x + begin, sums.normal_vector_x + end, 0.0);
+      std::fill(sums.normal_vector_y + begin, sums.normal_vector_y + end, 0.0);
+    }
+    if (sums.rolling_torque) std::fill(sums.rolling_torque + begin, sums.rolling_torque + end, 0.0);
+    auto add_on_i = [&](const PassTally::Contact& c) {
+      const auto i = static_cast<std::size_t>(c.i);
+      fx[i] += c.fx;
+      fy[i] += c.fy;
+      sums.add(i, +1, c.f_n, c.nx, c.ny, c.r_ij, c.tau_roll);
+      if constexpr (Tangential::enabled || Rolling::enabled) torque[i] += c.torque_i;
+    };
+    auto add_on_j = [&](const PassTally::Contact& c) {
+      const auto j = static_cast<std::size_t>(c.j);
+      fx[j] -= c.fx;
+      fy[j] -= c.fy;
+      sums.add(j, -1, c.f_n, c.nx, c.ny, c.r_ij, c.tau_roll);
+      if constexpr (Tangential::enabled || Rolling::enabled) torque[j] += c.torque_j;
+    };
+    auto owned = [b = begin, e = end](std::int32_t disc) {
+      return static_cast<std::size_t>(disc) - b < e - b;  // b <= disc < e
+    };
+    // A pair's second disc comes after its first, so an owned disc's pairs in the earlier
+    // threads' slices (their crossing contacts) all precede those in this thread's own.
+    for (int earlier = 0; earlier < t; ++earlier)
+      for (const PassTally::Contact& c : slices[static_cast<std::size_t>(earlier)].crossing)
+        if (owned(c.j)) add_on_j(c);
+    for (const PassTally::Contact& c : mine.contacts) {
+      add_on_i(c);
+      if (owned(c.j)) add_on_j(c);
     }
   });
   if constexpr (Mode != PassMode::forces) {
-    double total[4] = {0, 0, 0, 0};
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t c = 0; c < 4; ++c) total[c] += part[4 * i + c];
-    std::copy(total, total + 4, &tally.virial[0][0]);
+    VirialSum virial;  // the serial pass's order: part after part, in list order
+    for (const PassTally::Slice& slice_of_pairs : slices)
+      for (const auto& part : slice_of_pairs.virial_parts) virial.add_part(part);
+    std::copy(&virial.total[0][0], &virial.total[0][0] + 4, &tally.virial[0][0]);
   }
-  for (double lost : dissipated) tally.dissipated += lost;
-  for (std::size_t t = 0; t < ratio.size(); ++t)
-    if (ratio[t] > tally.max_overlap_ratio) {
-      tally.max_overlap_ratio = ratio[t];
-      tally.worst_i = list.first_[worst[t]];
-      tally.worst_j = list.second_[worst[t]];
+  for (const PassTally::Slice& slice_of_pairs : slices) {
+    tally.dissipated += slice_of_pairs.dissipated;
+    if (slice_of_pairs.max_ratio > tally.max_overlap_ratio) {
+      tally.max_overlap_ratio = slice_of_pairs.max_ratio;
+      const auto k = static_cast<std::size_t>(slice_of_pairs.worst);
+      tally.worst_i = list.first_[k];
+      tally.worst_j = list.second_[k];
     }
+  }
 }
 
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
 void force_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                 const LawParameters& params, double dt, PassTally& tally, WorkerTeam* team) {
-  // Output steps are rare: they keep the serial pass, which also lists the contacts. The
-  // threaded gather needs the list's per-disc index (kept while a team runs).
+  // Output steps are rare: they keep the serial pass, which also lists the contacts.
   static_assert(Mode != PassMode::probe, "a probe has its own signature: probe_pass");
   if constexpr (Mode != PassMode::record) {
-    if (team && team->size() > 1 && list.has_disc_index()) {
+    if (team && team->size() > 1) {
       threaded_pass<Normal, Tangential, Rolling, Mode>(d, list, geom, params, dt, tally, *team);
       return;
     }

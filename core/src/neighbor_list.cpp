@@ -129,33 +129,6 @@ void NeighborList::build(const DiscState& discs, const CellGeometry& geom, doubl
   first_ = std::move(new_first);
   second_ = std::move(new_second);
   springs = std::move(carried);
-  if (index_by_disc_) index_pairs_by_disc(n);
-}
-
-void NeighborList::keep_disc_index(bool keep, std::size_t discs) {
-  index_by_disc_ = keep;
-  if (keep) {
-    index_pairs_by_disc(discs);
-  } else {
-    std::vector<std::int32_t>().swap(disc_start_);
-    std::vector<std::int32_t>().swap(disc_pairs_);
-  }
-}
-
-void NeighborList::index_pairs_by_disc(std::size_t discs) {
-  disc_start_.assign(discs + 1, 0);
-  for (std::size_t k = 0; k < first_.size(); ++k) {
-    ++disc_start_[static_cast<std::size_t>(first_[k]) + 1];
-    ++disc_start_[static_cast<std::size_t>(second_[k]) + 1];
-  }
-  for (std::size_t i = 0; i < discs; ++i) disc_start_[i + 1] += disc_start_[i];
-  disc_pairs_.resize(2 * first_.size());
-  std::vector<std::int32_t> fill(disc_start_.begin(), disc_start_.end() - 1);
-  for (std::size_t k = 0; k < first_.size(); ++k) {
-    const auto pair = static_cast<std::int32_t>(k);
-    disc_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(first_[k])]++)] = pair;
-    disc_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(second_[k])]++)] = pair;
-  }
 }
 
 bool NeighborList::stale(double max_displacement, double box_motion) const {

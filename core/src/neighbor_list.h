@@ -36,25 +36,13 @@ class NeighborList {
   std::size_t size() const { return first_.size(); }
   std::vector<std::int32_t> first_, second_;  ///< pair k = (first_[k], second_[k])
   PairSprings springs;
-  /// The pairs of each disc in ascending pair order (CSR): disc_pairs_[disc_start_[i] ..
-  /// disc_start_[i + 1]). Summing a disc's pairs in this order adds them in exactly the
-  /// order the serial pass does, so a threaded gather gives the same bits. Built only while
-  /// keep_disc_index(true) (the threaded pass's gather); empty otherwise (8 B per pair).
-  std::vector<std::int32_t> disc_start_, disc_pairs_;
-  /// Builds the per-disc index now and at every rebuild (true), or drops it (false).
-  void keep_disc_index(bool keep, std::size_t discs);
-  bool has_disc_index() const { return index_by_disc_; }
-
   /// Active springs as a list (for checkpoints) and back.
   std::vector<ContactSpring> export_springs() const;
   void import_springs(const std::vector<ContactSpring>& springs);
 
  private:
-  void index_pairs_by_disc(std::size_t discs);
-
   double skin_ = 0;
   std::int64_t builds_ = 0;
-  bool index_by_disc_ = false;
   // scratch kept between builds to avoid reallocations
   std::vector<std::int32_t> cell_start_, cell_items_, candidates_;
 };

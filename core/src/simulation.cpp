@@ -385,7 +385,6 @@ struct Simulation::Impl {
       ~TeamScope() { slot = nullptr; }
     } scope{team};
     team = &workers;
-    world.list.keep_disc_index(workers.size() > 1, world.size());
     observer_reads_contact_forces = obs.wants_contact_forces();
     list_forces_for_readers();
     obs.on_start(info);

@@ -34,12 +34,13 @@ class WorkerTeam {
 };
 
 /// The team for `discs` discs when the caller leaves the count open: one thread per
-/// kDiscsPerThread discs, at least 1, at most the hardware's threads. Since the faster
-/// single-thread pass, a second thread ran at 0.38x of one at 1024 discs, 0.56x at 16384,
-/// 0.63x at 65536, 0.95x at 262144 and 1.03x at 1,048,576 on the 2-core machine
-/// (docs/data/performance/threads-2026-12-15.txt): the serial gather and the hand-overs
-/// cost more than the split saves, so a team is chosen only beyond a million discs.
-inline constexpr std::size_t kDiscsPerThread = std::size_t{1} << 20;
+/// kDiscsPerThread discs, at least 1, at most the hardware's threads. With the threaded pass
+/// of 2026-12-21 (each thread adds the contacts of its own pairs, only the crossing ones
+/// handed over) a second thread runs at 0.56x of one at 1024 discs, 0.85x at 16384, 0.89x
+/// at 65536, 0.98x at 147456, 1.10x at 262144 and 1.10x at 1,048,576 on the 2-core machine
+/// (docs/data/performance/threads-2026-12-21.txt; the integration and the list build stay
+/// serial), so a team is chosen from 2 x 2^17 = 262144 discs.
+inline constexpr std::size_t kDiscsPerThread = std::size_t{1} << 17;
 int auto_thread_count(std::size_t discs);
 
 /// [begin, end) of part `part` of `parts` equal slices of n items.

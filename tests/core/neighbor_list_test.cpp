@@ -95,41 +95,6 @@ TEST(NeighborList, LeesEdwardsShearRebuildsOnTheMotionAboutTheProfileAndMissesNo
 namespace shearcell {
 namespace {
 
-// The per-disc index of the pairs (the threaded pass's gather) is built only while asked
-// for: a serial run does not pay its 8 bytes per pair. Kept, it lists every pair once under
-// each of its discs, in ascending pair order, and follows every rebuild.
-TEST(NeighborList, PerDiscIndexIsBuiltOnlyWhileKeptAndListsEachPairUnderBothDiscs) {
-  World w = sheared_world(0.0, 0.0);
-  ASSERT_GT(w.list.size(), 100u);
-  EXPECT_FALSE(w.list.has_disc_index());
-  EXPECT_TRUE(w.list.disc_pairs_.empty());
-  auto check_index = [&](const char* when) {
-    ASSERT_EQ(w.list.disc_start_.size(), w.size() + 1) << when;
-    ASSERT_EQ(w.list.disc_pairs_.size(), 2 * w.list.size()) << when;
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      std::int32_t previous = -1;
-      for (auto s = w.list.disc_start_[i]; s < w.list.disc_start_[i + 1]; ++s) {
-        const auto k = w.list.disc_pairs_[static_cast<std::size_t>(s)];
-        ASSERT_GT(k, previous) << when << ": disc " << i << "'s pairs out of order";
-        previous = k;
-        const auto ku = static_cast<std::size_t>(k);
-        EXPECT_TRUE(static_cast<std::size_t>(w.list.first_[ku]) == i ||
-                    static_cast<std::size_t>(w.list.second_[ku]) == i)
-            << when << ": pair " << k << " listed under disc " << i;
-      }
-    }
-  };
-  w.list.keep_disc_index(true, w.size());
-  check_index("kept");
-  for (std::size_t i = 0; i < w.size(); ++i) w.d.x[i] += 0.01 * std::sin(double(i));
-  w.list.build(w.d, w.geometry(), w.skin, true);
-  check_index("after a rebuild");
-  w.list.keep_disc_index(false, w.size());
-  EXPECT_TRUE(w.list.disc_start_.empty() && w.list.disc_pairs_.empty());
-  w.list.build(w.d, w.geometry(), w.skin, true);
-  EXPECT_TRUE(w.list.disc_pairs_.empty()) << "a rebuild must not bring the dropped index back";
-}
-
 // Springs come back to their pairs whether the list given is in pair order (as
 // export_springs() gives it, imported without a copy) or not (sorted first).
 TEST(NeighborList, SpringsImportInOrderOrNot) {

@@ -15,7 +15,8 @@ TEST(WorkerTeam, AutomaticThreadCountIsOneForSmallScenesAndGrowsWithTheDiscs) {
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   EXPECT_EQ(auto_thread_count(0), 1);
   EXPECT_EQ(auto_thread_count(1024), 1);
-  EXPECT_EQ(auto_thread_count(262144), 1);  // 2 threads measured 0.95x of one here
+  EXPECT_EQ(auto_thread_count(147456), 1);  // 2 threads measured 0.98x of one here
+  EXPECT_EQ(auto_thread_count(262144), std::min(2, hardware));  // and 1.10x here
   EXPECT_EQ(auto_thread_count(2 * kDiscsPerThread - 1), 1);
   EXPECT_EQ(auto_thread_count(2 * kDiscsPerThread), std::min(2, hardware));
   EXPECT_EQ(auto_thread_count(std::size_t{1} << 30), hardware);
