@@ -376,10 +376,12 @@ inline void share_out(const NeighborList& list, std::size_t discs,
   }
 }
 
-/// The same pass on a team, to the bit. Each thread evaluates a slice of the pairs and lists
-/// its contacts in order (PassTally::Slice); then each thread adds, for the discs it owns,
-/// every listed contact in list order: for each disc, the additions of the serial pass in
-/// its order. The virial's parts are summed in the serial order by the caller.
+/// The same pass on a team, to the bit. Each thread evaluates the pairs of its share
+/// (share_out) and lists their contacts in list order; a contact whose second disc a later
+/// thread owns is also listed as `crossing`. Then each thread adds to the discs it owns the
+/// earlier threads' crossing contacts, then its own contacts, in list order: for each disc,
+/// the serial pass's additions in the serial pass's order. Only the crossing contacts are
+/// read by another thread. The virial's parts are summed in the serial order at the end.
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
 void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                    const LawParameters& params, double dt, PassTally& tally, WorkerTeam& team) {
@@ -391,8 +393,8 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   share_out(list, n, slices);
   const PairKernel<Normal, Tangential, Rolling> shared_kernel(params, d, list, geom, dt);
   team.run([&](int t) {
-    // A copy of its own: through the captured reference, every store of a contact would
-    // make the compiler reload the laws and the arrays (1.75 times the serial pass's time).
+    // A copy of its own, so that the laws and the arrays are the loop's locals, as in the
+    // serial pass, and not read through the captured reference after every store.
     const auto kernel = shared_kernel;
     PassTally::Slice& mine = slices[static_cast<std::size_t>(t)];
     auto& contacts = mine.contacts;
@@ -439,7 +441,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   if (params.threshold.rolling_apart) d.rolling_torque.resize(n);
   const laws::ThresholdSums shared_sums = params.threshold.sums(d);
   team.run([&](int t) {
-    const laws::ThresholdSums sums = shared_sums;  // a copy of its own, as the kernel above
+    const laws::ThresholdSums sums = shared_sums;  // a copy of its own, as the kernel's
     const PassTally::Slice& mine = slices[static_cast<std::size_t>(t)];
     const std::size_t begin = mine.disc_begin, end = mine.disc_end;
     double* const fx = d.fx.data();
