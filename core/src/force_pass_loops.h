@@ -25,9 +25,11 @@ struct PairOutcome {
   double dx = 0, dy = 0;  ///< r_i - r_j, image-corrected
   double nx = 0, ny = 0;
   double r_ij = 0;
-  double overlap = 0;        ///< h
-  double overlap_ratio = 0;  ///< h / R_ij
-  double dissipated = 0;     ///< energy the contact took out of the motion over dt
+  double overlap = 0;  ///< h
+  /// h / R_ij, computed where it is read: most passes only compare it with the largest so
+  /// far, after may_exceed, so most contacts need not pay the division.
+  double overlap_ratio() const { return overlap / r_ij; }
+  double dissipated = 0;  ///< energy the contact took out of the motion over dt
   bool sliding = false;
 };
 
@@ -163,7 +165,6 @@ struct PairKernel {
     out.touching = true;
     out.overlap = h;
     out.f_n = laws::normal_force(normal, h, r_ij, m_ij, v_n);
-    out.overlap_ratio = h / r_ij;
     out.dissipated = laws::normal_dissipation(normal, out.f_n, h, r_ij, m_ij, v_n, dt);
     if constexpr (Tangential::enabled) {
       bool slid = false;
@@ -308,8 +309,8 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
         torque[j] += o.torque_j;
       }
     }
-    if (may_exceed(o, max_ratio) && o.overlap_ratio > max_ratio) {
-      max_ratio = o.overlap_ratio;
+    if (may_exceed(o, max_ratio) && o.overlap_ratio() > max_ratio) {
+      max_ratio = o.overlap_ratio();
       worst_i = static_cast<std::int32_t>(i);
       worst_j = static_cast<std::int32_t>(j);
     }
@@ -321,8 +322,9 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
       virial.add(o);
     }
     if constexpr (records) {
-      tally.overlap_sum += o.overlap_ratio;
-      tally.large_overlaps += o.overlap_ratio > diagnostic_limits::large_overlap;
+      const double ratio = o.overlap_ratio();
+      tally.overlap_sum += ratio;
+      tally.large_overlaps += ratio > diagnostic_limits::large_overlap;
       if (d.kind[i] == DiscKind::free && d.kind[j] == DiscKind::free) {
         ++tally.free_free;
         tally.fabric[0][0] += o.nx * o.nx;
@@ -417,8 +419,8 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                                     o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll};
       contacts.push_back(c);
       if (j >= owned_end) crossing.push_back(c);
-      if (may_exceed(o, max_ratio) && o.overlap_ratio > max_ratio) {
-        max_ratio = o.overlap_ratio;
+      if (may_exceed(o, max_ratio) && o.overlap_ratio() > max_ratio) {
+        max_ratio = o.overlap_ratio();
         worst = static_cast<std::int64_t>(k);
       }
       if constexpr (Mode != PassMode::forces) {
