@@ -70,8 +70,20 @@ void NeighborList::build(const DiscState& discs, const CellGeometry& geom, doubl
   new_second.reserve(first_.size() + n);
   for (std::size_t i = 0; i < n; ++i) {
     candidates_.clear();
-    const int cx = cell_x(discs.x[i]);
-    const int cy = cell_y(discs.y[i]);
+    const bool i_wall = discs.kind[i] != DiscKind::free;
+    const double xi = discs.x[i], yi = discs.y[i], reach_i = discs.radius[i] + skin;
+    // The candidates within reach, tested as the cells are scanned: of some twenty discs
+    // with a larger index in the nine cells, about three are kept.
+    auto consider = [&](std::int32_t j) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (ju <= i || (i_wall && discs.kind[ju] != DiscKind::free)) return;
+      double dx = xi - discs.x[ju], dy = yi - discs.y[ju], dvx = 0;
+      geom.nearest_image(dx, dy, dvx);
+      const double reach_ij = reach_i + discs.radius[ju];
+      if (dx * dx + dy * dy < reach_ij * reach_ij) candidates_.push_back(j);
+    };
+    const int cx = cell_x(xi);
+    const int cy = cell_y(yi);
     for (int dyc = -1; dyc <= 1; ++dyc) {
       int row = cy + dyc;
       int col_begin = cx - 1, col_count = 3;
@@ -87,25 +99,17 @@ void NeighborList::build(const DiscState& discs, const CellGeometry& geom, doubl
       for (int k = 0; k < std::min(col_count, nx); ++k) {
         const int cell = row * nx + wrap_index(col_begin + k, nx);
         const auto c = static_cast<std::size_t>(cell);
-        for (auto s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-          const auto j = cell_items_[static_cast<std::size_t>(s)];
-          if (static_cast<std::size_t>(j) > i) candidates_.push_back(j);
-        }
+        for (auto s = cell_start_[c]; s < cell_start_[c + 1]; ++s)
+          consider(cell_items_[static_cast<std::size_t>(s)]);
       }
     }
+    // A cell scanned twice (a narrow cell, the shifted rows of Lees-Edwards) lists its
+    // discs twice.
     std::sort(candidates_.begin(), candidates_.end());
-    candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
-    const bool i_wall = discs.kind[i] != DiscKind::free;
-    for (const auto j : candidates_) {
-      const auto ju = static_cast<std::size_t>(j);
-      if (i_wall && discs.kind[ju] != DiscKind::free) continue;
-      double dx = discs.x[i] - discs.x[ju], dy = discs.y[i] - discs.y[ju], dvx = 0;
-      geom.nearest_image(dx, dy, dvx);
-      const double reach_ij = discs.radius[i] + discs.radius[ju] + skin;
-      if (dx * dx + dy * dy < reach_ij * reach_ij) {
-        new_first.push_back(static_cast<std::int32_t>(i));
-        new_second.push_back(j);
-      }
+    const auto last = std::unique(candidates_.begin(), candidates_.end());
+    for (auto it = candidates_.begin(); it != last; ++it) {
+      new_first.push_back(static_cast<std::int32_t>(i));
+      new_second.push_back(*it);
     }
   }
 
