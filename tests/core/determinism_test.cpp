@@ -109,6 +109,31 @@ TEST(Determinism, CancelStopsCleanlyWithACheckpoint) {
 namespace shearcell {
 namespace {
 
+// The threaded pass sums the readings' extra per-disc sums (f_n n for magnitude_of_sum, the
+// rolling torques for sliding_only, R_ij |f_n| for lever R_ij) too: one reading with all
+// three, 1, 2 and 3 threads, the same bits.
+TEST(Determinism, ThreadCountDoesNotChangeTheRunOfAReadingWithEverySum) {
+  Scene scene = generated_scene(BoundaryType::lees_edwards, 12);
+  RotationThreshold reading{0.1};
+  reading.force_sum = ThresholdForceSum::magnitude_of_sum;
+  reading.torque = ThresholdTorque::sliding_only;
+  reading.lever = ThresholdLever::R_ij;
+  scene.contact.rotation_threshold = reading;
+  std::uint64_t reference = 0;
+  for (int threads : {1, 2, 3}) {
+    EngineOptions options;
+    options.threads = threads;
+    Simulation sim(scene, options);
+    RunObserver none;
+    CancelToken cancel;
+    ASSERT_EQ(sim.run(none, cancel).status, RunStatus::succeeded);
+    if (threads == 1)
+      reference = sim.state_hash();
+    else
+      EXPECT_EQ(sim.state_hash(), reference) << threads << " threads";
+  }
+}
+
 TEST(Determinism, ThreadCountDoesNotChangeTheRun) {
   for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
     Scene scene = generated_scene(type, 11);
