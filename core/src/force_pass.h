@@ -32,6 +32,23 @@ struct ContactEnds {
   std::int32_t i = 0, j = 0;
 };
 
+/// What one listed pair contributes in this pass.
+struct PairOutcome {
+  bool touching = false;
+  double fx = 0, fy = 0;  ///< force on i (the opposite acts on j)
+  double torque_i = 0, torque_j = 0;
+  double f_n = 0, f_t = 0, tau_roll = 0;
+  double dx = 0, dy = 0;  ///< r_i - r_j, image-corrected
+  double nx = 0, ny = 0;
+  double r_ij = 0;
+  double overlap = 0;  ///< h
+  /// h / R_ij, computed where it is read: most passes only compare it with the largest so
+  /// far, after may_exceed, so most contacts need not pay the division.
+  double overlap_ratio() const { return overlap / r_ij; }
+  double dissipated = 0;  ///< energy the contact took out of the motion over dt
+  bool sliding = false;
+};
+
 /// Sums over the contacts of one pass (all in the units of sum f d, not yet / V).
 struct PassTally {
   double virial[2][2] = {{0, 0}, {0, 0}};  ///< sum f_alpha d_beta, f on i, d = r_i - r_j
@@ -49,14 +66,15 @@ struct PassTally {
   bool list_forces = false;
   std::vector<ContactForce> forces;
 
-  // scratch of the threaded pass: per thread, its slice's contacts in list order
-  struct Contact {
-    std::int32_t i, j;
-    double fx, fy, torque_i, torque_j, f_n, nx, ny, r_ij, tau_roll;
+  // scratch of the threaded pass, per thread
+  struct Crossing {
+    std::size_t k;  ///< the pair
+    PairOutcome outcome;
   };
-  struct alignas(64) Slice {        // a cache line of its own: no false sharing between threads
-    std::vector<Contact> contacts;  ///< in list order
-    std::vector<Contact> crossing;  ///< those whose second disc a later thread owns
+  struct alignas(64) Slice {  // a cache line of its own: no false sharing between threads
+    /// The outcomes of the thread's pairs whose second disc a later thread owns, in list
+    /// order (those that touch or end a spring: the others contribute nothing).
+    std::vector<Crossing> crossing;
     std::vector<std::array<double, 4>> virial_parts;  ///< each first disc's, in list order
     std::size_t disc_begin = 0, disc_end = 0;         ///< the discs the thread owns
     std::size_t pair_begin = 0, pair_end = 0;         ///< the pairs whose first disc it owns

@@ -16,23 +16,6 @@ namespace shearcell {
 
 namespace force_pass_detail {
 
-/// What one listed pair contributes in this pass.
-struct PairOutcome {
-  bool touching = false;
-  double fx = 0, fy = 0;  ///< force on i (the opposite acts on j)
-  double torque_i = 0, torque_j = 0;
-  double f_n = 0, f_t = 0, tau_roll = 0;
-  double dx = 0, dy = 0;  ///< r_i - r_j, image-corrected
-  double nx = 0, ny = 0;
-  double r_ij = 0;
-  double overlap = 0;  ///< h
-  /// h / R_ij, computed where it is read: most passes only compare it with the largest so
-  /// far, after may_exceed, so most contacts need not pay the division.
-  double overlap_ratio() const { return overlap / r_ij; }
-  double dissipated = 0;  ///< energy the contact took out of the motion over dt
-  bool sliding = false;
-};
-
 /// The arrays a pass reads, as raw pointers held by value: through the vectors of
 /// DiscState, every store to a force would make the compiler reload every array's address.
 struct DiscInputs {
@@ -243,6 +226,42 @@ inline void reset_forces(DiscState& d, const LawParameters& params) {
   params.threshold.reset_sums(d);
 }
 
+/// Where a pass adds its contacts: the forces, the torques and the threshold's sums, as raw
+/// pointers held by value (see DiscInputs). The serial and the threaded pass add through
+/// it, so that every disc gets the same additions in the same form.
+template <class Tangential, class Rolling>
+struct DiscSums {
+  double *fx, *fy, *torque;
+  laws::ThresholdSums sums;
+  DiscSums(DiscState& d, const LawParameters& params)
+      : fx(d.fx.data()), fy(d.fy.data()), torque(d.torque.data()), sums(params.threshold.sums(d)) {}
+
+  void add_on_i(std::size_t i, const PairOutcome& o) const {
+    fx[i] += o.fx;
+    fy[i] += o.fy;
+    sums.add(i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+    if constexpr (Tangential::enabled || Rolling::enabled) torque[i] += o.torque_i;
+  }
+  void add_on_j(std::size_t j, const PairOutcome& o) const {
+    fx[j] -= o.fx;
+    fy[j] -= o.fy;
+    sums.add(j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
+    if constexpr (Tangential::enabled || Rolling::enabled) torque[j] += o.torque_j;
+  }
+  /// Zeroes the discs [begin, end) (a thread's own, before anything is added to them).
+  void reset(std::size_t begin, std::size_t end) const {
+    std::fill(fx + begin, fx + end, 0.0);
+    std::fill(fy + begin, fy + end, 0.0);
+    std::fill(torque + begin, torque + end, 0.0);
+    if (sums.normal_sum) std::fill(sums.normal_sum + begin, sums.normal_sum + end, 0.0);
+    if (sums.normal_vector_x) {
+      std::fill(sums.normal_vector_x + begin, sums.normal_vector_x + end, 0.0);
+      std::fill(sums.normal_vector_y + begin, sums.normal_vector_y + end, 0.0);
+    }
+    if (sums.rolling_torque) std::fill(sums.rolling_torque + begin, sums.rolling_torque + end, 0.0);
+  }
+};
+
 /// What a pass of this mode may write: a probe reads the discs and the list only.
 template <PassMode Mode>
 struct PassTarget {
@@ -275,14 +294,11 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
   }
   // Sums in locals and raw pointers, written back once: the same additions in the same
   // order as into the tally and the vectors, without a reload per pair.
-  [[maybe_unused]] auto* const fx = d.fx.data();
-  [[maybe_unused]] auto* const fy = d.fy.data();
-  [[maybe_unused]] auto* const torque = d.torque.data();
-  [[maybe_unused]] const laws::ThresholdSums sums = [&] {
+  [[maybe_unused]] const auto out = [&] {
     if constexpr (writes)
-      return params.threshold.sums(d);
+      return DiscSums<Tangential, Rolling>(d, params);
     else
-      return laws::ThresholdSums{};
+      return 0;  // a probe adds nothing
   }();
   const std::int32_t* const first = list.first_.data();
   const std::int32_t* const second = list.second_.data();
@@ -298,16 +314,8 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
     const auto i = static_cast<std::size_t>(first[k]);
     const auto j = static_cast<std::size_t>(second[k]);
     if constexpr (writes) {
-      fx[i] += o.fx;
-      fy[i] += o.fy;
-      fx[j] -= o.fx;
-      fy[j] -= o.fy;
-      sums.add(i, +1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
-      sums.add(j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
-      if constexpr (Tangential::enabled || Rolling::enabled) {
-        torque[i] += o.torque_i;
-        torque[j] += o.torque_j;
-      }
+      out.add_on_i(i, o);
+      out.add_on_j(j, o);
     }
     if (may_exceed(o, max_ratio) && o.overlap_ratio() > max_ratio) {
       max_ratio = o.overlap_ratio();
@@ -378,12 +386,14 @@ inline void share_out(const NeighborList& list, std::size_t discs,
   }
 }
 
-/// The same pass on a team, to the bit. Each thread evaluates the pairs of its share
-/// (share_out) and lists their contacts in list order; a contact whose second disc a later
-/// thread owns is also listed as `crossing`. Then each thread adds to the discs it owns the
-/// earlier threads' crossing contacts, then its own contacts, in list order: for each disc,
-/// the serial pass's additions in the serial pass's order. Only the crossing contacts are
-/// read by another thread. The virial's parts are summed in the serial order at the end.
+/// The same pass on a team, to the bit. Each thread owns the discs and pairs of its share
+/// (share_out). First each evaluates the pairs of its share whose second disc a later thread
+/// owns (`crossing`) and zeroes its discs. Then each adds to its discs the earlier threads'
+/// crossing contacts, and walks its own pairs in list order, evaluating the others and
+/// adding both ends at once: for each disc, the serial pass's additions in the serial
+/// pass's order (a pair's second disc comes after its first, so an owned disc's pairs in
+/// earlier shares precede those in its own). The virial's parts are summed in the serial
+/// order at the end.
 template <class Normal, class Tangential, class Rolling, PassMode Mode>
 void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
                    const LawParameters& params, double dt, PassTally& tally, WorkerTeam& team) {
@@ -393,32 +403,58 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   auto& slices = tally.slices;
   slices.resize(static_cast<std::size_t>(parts));
   share_out(list, n, slices);
+  if (params.threshold.normal_vector) {  // every entry is zeroed below
+    d.normal_vector_x.resize(n);
+    d.normal_vector_y.resize(n);
+  }
+  if (params.threshold.rolling_apart) d.rolling_torque.resize(n);
   const PairKernel<Normal, Tangential, Rolling> shared_kernel(params, d, list, geom, dt);
+  const DiscSums<Tangential, Rolling> shared_out(d, params);
+  const std::int32_t* const second = list.second_.data();
   team.run([&](int t) {
-    // A copy of its own, so that the laws and the arrays are the loop's locals, as in the
+    // Copies of its own, so that the laws and the arrays are the loop's locals, as in the
     // serial pass, and not read through the captured reference after every store.
     const auto kernel = shared_kernel;
     PassTally::Slice& mine = slices[static_cast<std::size_t>(t)];
-    auto& contacts = mine.contacts;
-    auto& crossing = mine.crossing;
-    contacts.clear();
-    crossing.clear();
-    mine.virial_parts.clear();
-    const std::size_t begin = mine.pair_begin, end = mine.pair_end;
+    mine.crossing.clear();
     const auto owned_end = static_cast<std::int32_t>(mine.disc_end);
+    for (std::size_t k = mine.pair_begin; k < mine.pair_end; ++k) {
+      if (second[k] < owned_end) continue;
+      const PairOutcome o = kernel(k);
+      if (o.touching || o.dissipated != 0) mine.crossing.push_back({k, o});
+    }
+    shared_out.reset(mine.disc_begin, mine.disc_end);
+  });
+  team.run([&](int t) {
+    const auto kernel = shared_kernel;
+    const auto out = shared_out;
+    PassTally::Slice& mine = slices[static_cast<std::size_t>(t)];
+    const std::size_t begin = mine.disc_begin, end = mine.disc_end;
+    for (int earlier = 0; earlier < t; ++earlier)
+      for (const PassTally::Crossing& c : slices[static_cast<std::size_t>(earlier)].crossing) {
+        const auto j = static_cast<std::size_t>(second[c.k]);
+        if (c.outcome.touching && j - begin < end - begin) out.add_on_j(j, c.outcome);
+      }
+    mine.virial_parts.clear();
+    const auto owned_end = static_cast<std::int32_t>(end);
     double dissipated = 0, max_ratio = 0;  // in locals: the tally is written once
     std::int64_t worst = -1;
     VirialSum virial;
-    std::int32_t current_first = begin < end ? list.first_[begin] : 0;
-    for (std::size_t k = begin; k < end; ++k) {
-      const PairOutcome o = kernel(k);
+    std::int32_t current_first = mine.pair_begin < mine.pair_end ? list.first_[mine.pair_begin] : 0;
+    std::size_t next_crossing = 0;
+    const PairOutcome apart;  // a crossing pair at rest that stays apart: nothing to add
+    for (std::size_t k = mine.pair_begin; k < mine.pair_end; ++k) {
+      const bool crosses = second[k] >= owned_end;
+      const PairOutcome o =
+          !crosses ? kernel(k)
+          : next_crossing < mine.crossing.size() && mine.crossing[next_crossing].k == k
+              ? mine.crossing[next_crossing++].outcome
+              : apart;
       dissipated += o.dissipated;
       if (!o.touching) continue;
-      const std::int32_t i = list.first_[k], j = list.second_[k];
-      const PassTally::Contact c = {i,     j,    o.fx, o.fy,   o.torque_i, o.torque_j,
-                                    o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll};
-      contacts.push_back(c);
-      if (j >= owned_end) crossing.push_back(c);
+      const std::int32_t i = list.first_[k];
+      out.add_on_i(static_cast<std::size_t>(i), o);
+      if (!crosses) out.add_on_j(static_cast<std::size_t>(second[k]), o);
       if (may_exceed(o, max_ratio) && o.overlap_ratio() > max_ratio) {
         max_ratio = o.overlap_ratio();
         worst = static_cast<std::int64_t>(k);
@@ -435,55 +471,6 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     mine.dissipated = dissipated;
     mine.max_ratio = max_ratio;
     mine.worst = worst;
-  });
-  if (params.threshold.normal_vector) {  // every entry is written below
-    d.normal_vector_x.resize(n);
-    d.normal_vector_y.resize(n);
-  }
-  if (params.threshold.rolling_apart) d.rolling_torque.resize(n);
-  const laws::ThresholdSums shared_sums = params.threshold.sums(d);
-  team.run([&](int t) {
-    const laws::ThresholdSums sums = shared_sums;  // a copy of its own, as the kernel's
-    const PassTally::Slice& mine = slices[static_cast<std::size_t>(t)];
-    const std::size_t begin = mine.disc_begin, end = mine.disc_end;
-    double* const fx = d.fx.data();
-    double* const fy = d.fy.data();
-    double* const torque = d.torque.data();
-    std::fill(fx + begin, fx + end, 0.0);
-    std::fill(fy + begin, fy + end, 0.0);
-    std::fill(torque + begin, torque + end, 0.0);
-    if (sums.normal_sum) std::fill(sums.normal_sum + begin, sums.normal_sum + end, 0.0);
-    if (sums.normal_vector_x) {
-      std::fill(sums.normal_vector_x + begin, sums.normal_vector_x + end, 0.0);
-      std::fill(sums.normal_vector_y + begin, sums.normal_vector_y + end, 0.0);
-    }
-    if (sums.rolling_torque) std::fill(sums.rolling_torque + begin, sums.rolling_torque + end, 0.0);
-    auto add_on_i = [&](const PassTally::Contact& c) {
-      const auto i = static_cast<std::size_t>(c.i);
-      fx[i] += c.fx;
-      fy[i] += c.fy;
-      sums.add(i, +1, c.f_n, c.nx, c.ny, c.r_ij, c.tau_roll);
-      if constexpr (Tangential::enabled || Rolling::enabled) torque[i] += c.torque_i;
-    };
-    auto add_on_j = [&](const PassTally::Contact& c) {
-      const auto j = static_cast<std::size_t>(c.j);
-      fx[j] -= c.fx;
-      fy[j] -= c.fy;
-      sums.add(j, -1, c.f_n, c.nx, c.ny, c.r_ij, c.tau_roll);
-      if constexpr (Tangential::enabled || Rolling::enabled) torque[j] += c.torque_j;
-    };
-    auto owned = [b = begin, e = end](std::int32_t disc) {
-      return static_cast<std::size_t>(disc) - b < e - b;  // b <= disc < e
-    };
-    // A pair's second disc comes after its first, so an owned disc's pairs in the earlier
-    // threads' slices (their crossing contacts) all precede those in this thread's own.
-    for (int earlier = 0; earlier < t; ++earlier)
-      for (const PassTally::Contact& c : slices[static_cast<std::size_t>(earlier)].crossing)
-        if (owned(c.j)) add_on_j(c);
-    for (const PassTally::Contact& c : mine.contacts) {
-      add_on_i(c);
-      if (owned(c.j)) add_on_j(c);
-    }
   });
   if constexpr (Mode != PassMode::forces) {
     VirialSum virial;  // the serial pass's order: part after part, in list order

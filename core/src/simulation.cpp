@@ -66,7 +66,29 @@ struct Simulation::Impl {
   EnergyLedger balance;  ///< not state: a resumed run balances from where it resumed
 
   Clock::time_point started;
-  WorkerTeam* team = nullptr;  ///< set while run() is on its way
+  WorkerTeam* team = nullptr;         ///< set while run() is on its way
+  std::vector<double> share_results;  ///< one per thread of on_disc_shares
+
+  /// Calls f(t, range) for each thread's discs: on a team, the shares of the last threaded
+  /// pass, so that a thread advances the discs whose forces it summed and they stay in its
+  /// core's cache; otherwise (or before the team's first pass) once, t = 0, over all discs.
+  /// f writes its result to share_results[t].
+  template <class F>
+  void on_disc_shares(F&& f) {
+    const auto& shares = tally.slices;
+    const int threads = team ? team->size() : 1;
+    share_results.resize(static_cast<std::size_t>(threads));
+    if (threads > 1 && shares.size() == share_results.size() &&
+        shares.back().disc_end == world.size()) {
+      team->run([&](int t) {
+        const PassTally::Slice& s = shares[static_cast<std::size_t>(t)];
+        f(t, DiscRange{s.disc_begin, s.disc_end});
+      });
+      return;
+    }
+    std::fill(share_results.begin(), share_results.end(), 0.0);
+    f(0, DiscRange{0, world.size()});
+  }
 
   explicit Impl(const Scene& s, EngineOptions o) : scene(s), options(o), random(s.seed) {}
 
@@ -148,7 +170,9 @@ struct Simulation::Impl {
 
   void initial_force_pass() {
     pass_virial(world.d, world.list, world.geometry(), laws, times.dt, tally, nullptr);
-    laws.threshold.apply(world.d, world.free_count);
+    laws::ThresholdPolicy::size_for_apply(world.d);
+    on_disc_shares(
+        [&](int, DiscRange r) { laws.threshold.apply(world.d, world.free_count, r.begin, r.end); });
     wall_control.update_forces(world);
   }
 
@@ -223,7 +247,10 @@ struct Simulation::Impl {
     CellState& cell = world.cell;
 
     // 1. half kick and drift of the free discs
-    kick_and_drift(world, dt, spin);
+    on_disc_shares([&](int t, DiscRange r) {
+      share_results[static_cast<std::size_t>(t)] = kick_and_drift(world, dt, spin, r);
+    });
+    for (const double moved2 : share_results) world.max_disp2 = std::max(world.max_disp2, moved2);
 
     // 2. walls and cell
     const bool compressing = st && st->kind == StageKind::compress && cursor.compress_phase == 0;
@@ -235,7 +262,7 @@ struct Simulation::Impl {
       cells.barostat_kick(world, half);
       cells.barostat_drift(world, tally.virial);
     }
-    wrap_free_discs(world);
+    on_disc_shares([&](int, DiscRange r) { wrap_free_discs(world, r); });
 
     // 3. neighbour list
     world.refresh_list();
@@ -261,7 +288,11 @@ struct Simulation::Impl {
     }
 
     // 5. second half kick
-    const double check = second_kick(world, dt, spin);
+    on_disc_shares([&](int t, DiscRange r) {
+      share_results[static_cast<std::size_t>(t)] = second_kick(world, dt, spin, r);
+    });
+    double check = 0;
+    for (const double sum : share_results) check += sum;
     if (st && st->kind == StageKind::compress)
       drag_free_discs(world, std::exp(-dt / (kCompressionDragContactTimes * times.contact_time())));
     if (need_virial) cells.update_stress(world, tally.virial);

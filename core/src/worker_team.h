@@ -34,12 +34,12 @@ class WorkerTeam {
 };
 
 /// The team for `discs` discs when the caller leaves the count open: one thread per
-/// kDiscsPerThread discs, at least 1, at most the hardware's threads. With the threaded pass
-/// of 2026-12-21 (each thread adds the contacts of its own pairs, only the crossing ones
-/// handed over) a second thread runs at 0.56x of one at 1024 discs, 0.85x at 16384, 0.89x
-/// at 65536, 0.98x at 147456, 1.10x at 262144 and 1.10x at 1,048,576 on the 2-core machine
-/// (docs/data/performance/threads-2026-12-21.txt; the integration and the list build stay
-/// serial), so a team is chosen from 2 x 2^17 = 262144 discs.
+/// kDiscsPerThread discs, at least 1, at most the hardware's threads. On the 2-core machine
+/// a second thread gave 0.56x of one at 1024 discs, 0.85x at 16384 and 1.10x at 262144
+/// (2026-12-21, docs/data/performance/threads-2026-12-21.txt); with the two-phase pass and
+/// the integration on the threads' shares, 1.47-1.57x at 262144 and 0.8-1.1x (too noisy to
+/// call) at 16384 (2026-12-23, threads-2026-12-23.txt). So a team is chosen from
+/// 2 x 2^17 = 262144 discs; the list build stays serial.
 inline constexpr std::size_t kDiscsPerThread = std::size_t{1} << 17;
 int auto_thread_count(std::size_t discs);
 

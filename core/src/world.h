@@ -51,10 +51,15 @@ struct World {
 
   /// Records a disc's move for the list's staleness test.
   void displace(std::size_t i, double ddx, double ddy) {
+    const double d2 = record_move(i, ddx, ddy);
+    if (d2 > max_disp2) max_disp2 = d2;
+  }
+  /// The same, leaving max_disp2 to the caller (a thread keeps the largest of its discs'):
+  /// returns the disc's squared displacement since the last build.
+  double record_move(std::size_t i, double ddx, double ddy) {
     disp_x[i] += ddx;
     disp_y[i] += ddy;
-    const double d2 = disp_x[i] * disp_x[i] + disp_y[i] * disp_y[i];
-    if (d2 > max_disp2) max_disp2 = d2;
+    return disp_x[i] * disp_x[i] + disp_y[i] * disp_y[i];
   }
   /// The shear rate of the profile the list's displacements are taken about: under
   /// Lees-Edwards the images move with the profile, so only motion about it (and the

@@ -103,17 +103,26 @@ struct ThresholdPolicy {
   /// Blocks the free discs [0, free_count) whose torque the threshold holds.
   /// Keeps the torque before the threshold in contact_torque (copied in the same loop).
   void apply(DiscState& d, std::size_t free_count) const {
-    d.contact_torque.resize(d.size());
-    if (!enabled) {
-      std::copy(d.torque.begin(), d.torque.end(), d.contact_torque.begin());
-      return;
-    }
-    std::copy(d.torque.begin() + static_cast<std::ptrdiff_t>(free_count), d.torque.end(),
-              d.contact_torque.begin() + static_cast<std::ptrdiff_t>(free_count));
+    size_for_apply(d);
+    apply(d, free_count, 0, d.size());
+  }
+  /// Sizes what apply writes, once before threads apply it to their discs.
+  static void size_for_apply(DiscState& d) { d.contact_torque.resize(d.size()); }
+  /// apply for the discs [begin, end), after size_for_apply.
+  void apply(DiscState& d, std::size_t free_count, std::size_t begin, std::size_t end) const {
+    const auto at = [](const std::vector<double>& v, std::size_t k) {
+      return v.begin() + static_cast<std::ptrdiff_t>(k);
+    };
+    const std::size_t free_end = std::min(end, free_count);
+    const std::size_t walls_begin = enabled ? std::max(begin, free_count) : begin;
+    if (walls_begin < end)
+      std::copy(at(d.torque, walls_begin), at(d.torque, end),
+                d.contact_torque.begin() + static_cast<std::ptrdiff_t>(walls_begin));
+    if (!enabled) return;
     const double mu_c = reading.mu_c;
     const bool zero_torque = reading.reset != ThresholdReset::omega_only;
     const bool zero_omega = reading.reset != ThresholdReset::torque_only;
-    for (std::size_t i = 0; i < free_count; ++i) {
+    for (std::size_t i = begin; i < free_end; ++i) {
       d.contact_torque[i] = d.torque[i];
       const double torque = rolling_apart ? d.torque[i] - d.rolling_torque[i] : d.torque[i];
       const double sum =
