@@ -2,6 +2,8 @@
 // a checkpoint and they resume, without logging recomputed observables twice, and with
 // the analysis of the uninterrupted run; queued jobs queue again; cancelling becomes
 // cancelled; finished jobs stay.
+#include <algorithm>
+
 #include "service_fixture.h"
 #include "shearcell/io/checkpoint_file.h"
 
@@ -91,8 +93,9 @@ TEST_F(Durability, ResumedJobHasTheAnalysisOfTheUninterruptedRun) {
   const double window_begin = b["critical_state"]["strain_begin"].get<double>();
   ASSERT_LT(window_begin, 2.8) << "the window must leave room to stop inside it";
   // Stop just inside the window, watching the records (one per 0.01 strain) rather than
-  // the progress (every 0.5 s, coarser than the window on a quiet machine).
-  const double stop_at = window_begin + 0.05;
+  // the progress (every 0.5 s, coarser than the window on a quiet machine), and after a few
+  // frames (one per 0.05 strain), which a window that opens at once would not leave.
+  const double stop_at = std::max(window_begin + 0.05, 0.2);
   const std::string running = submit(scene);
   std::int64_t after = 0;
   for (bool reached = false; !reached;) {
