@@ -58,7 +58,8 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-/// Copies the packing k x k times side by side (fresh springs: the replica starts unsheared).
+/// Copies the packing k x k times side by side (fresh springs: the replica starts unsheared),
+/// numbered along a Z-curve.
 /// The arrays are sized once: grown disc by disc they would hold up to twice their size,
 /// which the peak memory of a million discs would count.
 Snapshot replicate(const Snapshot& s, int k) {
@@ -88,6 +89,15 @@ Snapshot replicate(const Snapshot& s, int k) {
   out.springs.clear();
   out.cell.lx *= k;
   out.cell.ly *= k;
+  // Numbered along a Z-curve as a generated packing is: tiles that repeat one numbering
+  // repeat one sequence of contacts, which ran 1.55 times as fast on one thread as the same
+  // tiles each numbered in its own random order (2.03e7 against 1.31e7 particle-steps per
+  // CPU s at 16384 discs, 2026-12-23) and as fast as no packing a user has.
+  if (std::all_of(d.kind.begin(), d.kind.end(), [](DiscKind c) { return c == DiscKind::free; })) {
+    double mean_r = 0;
+    for (const double r : d.radius) mean_r += r / static_cast<double>(d.size());
+    d.renumber_along_z_curve(d.size(), 2 * mean_r, 0);
+  }
   return out;
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <numbers>
 #include <numeric>
 #include <string>
@@ -91,40 +90,6 @@ bool place_without_overlap(const std::vector<double>& radii, double w, double y0
   return true;
 }
 
-/// Spreads the low 32 bits of v to the even bits of the result (a Morton code's half).
-std::uint64_t spread_bits(std::uint64_t v) {
-  v &= 0xffffffffULL;
-  v = (v | (v << 16)) & 0x0000ffff0000ffffULL;
-  v = (v | (v << 8)) & 0x00ff00ff00ff00ffULL;
-  v = (v | (v << 4)) & 0x0f0f0f0f0f0f0f0fULL;
-  v = (v | (v << 2)) & 0x3333333333333333ULL;
-  v = (v | (v << 1)) & 0x5555555555555555ULL;
-  return v;
-}
-
-/// The discs in the order of a Z-curve over cells of about one diameter: neighbours get
-/// near numbers, so a pair's two discs sit near each other in memory and a thread's share of
-/// the discs is a compact region. Drawn in random order, a 65536-disc packing ran at half
-/// the rate of the same size built from 1024-disc tiles (1.0e7 against 2.0e7 particle-steps
-/// per CPU s, full model, 2026-12-23).
-std::vector<std::size_t> spatial_order(const std::vector<double>& px, const std::vector<double>& py,
-                                       const std::vector<double>& radii, double y0) {
-  const std::size_t n = px.size();
-  const double mean_r = n ? std::accumulate(radii.begin(), radii.end(), 0.0) / double(n) : 1.0;
-  const double cell = 2 * mean_r;
-  std::vector<std::uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto cx = static_cast<std::uint64_t>(std::max(0.0, std::floor(px[i] / cell)));
-    const auto cy = static_cast<std::uint64_t>(std::max(0.0, std::floor((py[i] - y0) / cell)));
-    key[i] = spread_bits(cx) | (spread_bits(cy) << 1);
-  }
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
-  return order;
-}
-
 Failure placement_failure(std::size_t disc) {
   return Failure{
       "invalid_scene",
@@ -179,8 +144,9 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
   std::vector<double> px, py;
   std::size_t failed = 0;
 
+  const double mean_r = std::accumulate(radii.begin(), radii.end(), 0.0) / double(radii.size());
+
   if (boundary.type == BoundaryType::walls) {
-    const double mean_r = std::accumulate(radii.begin(), radii.end(), 0.0) / double(radii.size());
     const double lx_target = std::sqrt(area / (kWallsDesignSolidFraction * boundary.aspect_ratio));
     std::vector<double> bottom_radii, top_radii;
     if (boundary.wall_discs == WallDiscs::polydisperse) {
@@ -207,8 +173,9 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
       out.failure = placement_failure(failed);
       return out;
     }
-    for (const std::size_t i : spatial_order(px, py, radii, rw))
+    for (std::size_t i = 0; i < radii.size(); ++i)
       out.discs.add(px[i], py[i], radii[i], density, DiscKind::free);
+    out.discs.renumber_along_z_curve(radii.size(), 2 * mean_r, rw);
     double top_mass = 0, x = 0;
     for (const double r : bottom_radii) {
       out.discs.add(x + r, out.cell.bottom_y, r, density, DiscKind::bottom_wall);
@@ -233,8 +200,11 @@ GeneratedPacking generate_packing(const Scene& scene, RandomStream& random) {
     out.failure = placement_failure(failed);
     return out;
   }
-  for (const std::size_t i : spatial_order(px, py, radii, 0))
+  for (std::size_t i = 0; i < radii.size(); ++i)
     out.discs.add(px[i], py[i], radii[i], density, DiscKind::free);
+  // Drawn at random in space; numbered along a Z-curve, a 65536-disc packing ran 17% faster
+  // on one thread and a 16384-disc one 1.75x on two (0.77x before), 2026-12-23.
+  out.discs.renumber_along_z_curve(radii.size(), 2 * mean_r, 0);
   return out;
 }
 

@@ -32,6 +32,11 @@ struct DiscState {
   void resize(std::size_t n);
   /// Appends a disc at rest; mass and inertia from the areal density.
   std::size_t add(double px, double py, double r, double density, DiscKind k);
+  /// For a packing being built: renumbers the discs [0, count) along a Z-curve over cells
+  /// of side `cell` from the height y0, so that neighbours get near numbers (a pair's discs
+  /// sit near each other in memory, a thread's share of the discs is a compact region).
+  /// Every array follows its disc; each disc's id becomes its new row.
+  void renumber_along_z_curve(std::size_t count, double cell, double y0);
 };
 
 }  // namespace shearcell
