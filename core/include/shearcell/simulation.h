@@ -112,7 +112,8 @@ struct RunResult {
 };
 
 struct EngineOptions {
-  /// threads for the force pass (the integration is serial); 0: chosen from the disc count
+  /// threads for the step (the force pass, the integration and the threshold; the list
+  /// build is serial); 0: chosen from the disc count
   /// (auto_thread_count in worker_team.h: 1 thread where a team would not pay)
   int threads = 1;
   double progress_interval_s = 0.5;  ///< wall seconds between progress callbacks
