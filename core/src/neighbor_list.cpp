@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "worker_team.h"
+
 namespace shearcell {
 
 void PairSprings::resize(std::size_t n) {
@@ -22,7 +24,7 @@ int wrap_index(long c, int n) {
 }  // namespace
 
 void NeighborList::build(const DiscState& discs, const CellGeometry& geom, double skin,
-                         bool keep_springs) {
+                         bool keep_springs, WorkerTeam* team) {
   skin_ = skin;
   ++builds_;
   const std::size_t n = discs.size();
@@ -65,53 +67,81 @@ void NeighborList::build(const DiscState& discs, const CellGeometry& geom, doubl
           static_cast<std::int32_t>(i);
   }
 
+  // The pairs of the first discs [begin, end), in canonical order.
+  auto list_range = [&](std::vector<std::int32_t>& first_out, std::vector<std::int32_t>& second_out,
+                        std::vector<std::int32_t>& candidates, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      candidates.clear();
+      const bool i_wall = discs.kind[i] != DiscKind::free;
+      const double xi = discs.x[i], yi = discs.y[i], reach_i = discs.radius[i] + skin;
+      // The candidates within reach, tested as the cells are scanned: of the twenty-odd
+      // discs with a larger index in the nine cells (about five per cell at the benchmark's
+      // solid fraction), 3.6 on average are kept (16384 discs, the benchmark scene).
+      auto consider = [&](std::int32_t j) {
+        const auto ju = static_cast<std::size_t>(j);
+        if (ju <= i || (i_wall && discs.kind[ju] != DiscKind::free)) return;
+        double dx = xi - discs.x[ju], dy = yi - discs.y[ju], dvx = 0;
+        geom.nearest_image(dx, dy, dvx);
+        const double reach_ij = reach_i + discs.radius[ju];
+        if (dx * dx + dy * dy < reach_ij * reach_ij) candidates.push_back(j);
+      };
+      const int cx = cell_x(xi);
+      const int cy = cell_y(yi);
+      for (int dyc = -1; dyc <= 1; ++dyc) {
+        int row = cy + dyc;
+        int col_begin = cx - 1, col_count = 3;
+        if (row < 0 || row >= ny) {
+          if (!geom.periodic_y) continue;
+          // Across the y boundary the row's images are shifted by the Lees-Edwards offset:
+          // scan four columns around the shifted position.
+          const double shift = (row >= ny ? -geom.offset : geom.offset) / wx;
+          col_begin = static_cast<int>(std::floor(cx - 1 + shift));
+          col_count = geom.offset != 0.0 ? 4 : 3;
+          row = wrap_index(row, ny);
+        }
+        for (int k = 0; k < std::min(col_count, nx); ++k) {
+          const int cell = row * nx + wrap_index(col_begin + k, nx);
+          const auto c = static_cast<std::size_t>(cell);
+          for (auto s = cell_start_[c]; s < cell_start_[c + 1]; ++s)
+            consider(cell_items_[static_cast<std::size_t>(s)]);
+        }
+      }
+      // A cell scanned twice (a narrow cell, the shifted rows of Lees-Edwards) lists its
+      // discs twice.
+      std::sort(candidates.begin(), candidates.end());
+      const auto last = std::unique(candidates.begin(), candidates.end());
+      for (auto it = candidates.begin(); it != last; ++it) {
+        first_out.push_back(static_cast<std::int32_t>(i));
+        second_out.push_back(*it);
+      }
+    }
+  };
   std::vector<std::int32_t> new_first, new_second;
-  new_first.reserve(first_.size() + n);
-  new_second.reserve(first_.size() + n);
-  for (std::size_t i = 0; i < n; ++i) {
-    candidates_.clear();
-    const bool i_wall = discs.kind[i] != DiscKind::free;
-    const double xi = discs.x[i], yi = discs.y[i], reach_i = discs.radius[i] + skin;
-    // The candidates within reach, tested as the cells are scanned: of the twenty-odd
-    // discs with a larger index in the nine cells (about five per cell at the benchmark's
-    // solid fraction), 3.6 on average are kept (16384 discs, the benchmark scene).
-    auto consider = [&](std::int32_t j) {
-      const auto ju = static_cast<std::size_t>(j);
-      if (ju <= i || (i_wall && discs.kind[ju] != DiscKind::free)) return;
-      double dx = xi - discs.x[ju], dy = yi - discs.y[ju], dvx = 0;
-      geom.nearest_image(dx, dy, dvx);
-      const double reach_ij = reach_i + discs.radius[ju];
-      if (dx * dx + dy * dy < reach_ij * reach_ij) candidates_.push_back(j);
-    };
-    const int cx = cell_x(xi);
-    const int cy = cell_y(yi);
-    for (int dyc = -1; dyc <= 1; ++dyc) {
-      int row = cy + dyc;
-      int col_begin = cx - 1, col_count = 3;
-      if (row < 0 || row >= ny) {
-        if (!geom.periodic_y) continue;
-        // Across the y boundary the row's images are shifted by the Lees-Edwards offset:
-        // scan four columns around the shifted position.
-        const double shift = (row >= ny ? -geom.offset : geom.offset) / wx;
-        col_begin = static_cast<int>(std::floor(cx - 1 + shift));
-        col_count = geom.offset != 0.0 ? 4 : 3;
-        row = wrap_index(row, ny);
-      }
-      for (int k = 0; k < std::min(col_count, nx); ++k) {
-        const int cell = row * nx + wrap_index(col_begin + k, nx);
-        const auto c = static_cast<std::size_t>(cell);
-        for (auto s = cell_start_[c]; s < cell_start_[c + 1]; ++s)
-          consider(cell_items_[static_cast<std::size_t>(s)]);
-      }
+  const int threads = team ? team->size() : 1;
+  if (threads == 1) {
+    new_first.reserve(first_.size() + n);
+    new_second.reserve(first_.size() + n);
+    list_range(new_first, new_second, candidates_, 0, n);
+  } else {
+    // Each thread lists a slice of the first discs; the slices, joined in order, are the
+    // serial list.
+    parts_.resize(static_cast<std::size_t>(threads));
+    team->run([&](int t) {
+      Part& part = parts_[static_cast<std::size_t>(t)];
+      part.first.clear();
+      part.second.clear();
+      const auto [begin, end] = slice(n, t, threads);
+      list_range(part.first, part.second, part.candidates, begin, end);
+    });
+    std::size_t total = 0;
+    for (const Part& part : parts_) total += part.first.size();
+    new_first.reserve(total);
+    new_second.reserve(total);
+    for (const Part& part : parts_) {
+      new_first.insert(new_first.end(), part.first.begin(), part.first.end());
+      new_second.insert(new_second.end(), part.second.begin(), part.second.end());
     }
-    // A cell scanned twice (a narrow cell, the shifted rows of Lees-Edwards) lists its
-    // discs twice.
-    std::sort(candidates_.begin(), candidates_.end());
-    const auto last = std::unique(candidates_.begin(), candidates_.end());
-    for (auto it = candidates_.begin(); it != last; ++it) {
-      new_first.push_back(static_cast<std::int32_t>(i));
-      new_second.push_back(*it);
-    }
+    parts_.clear();  // not held between builds: a million discs' list is 29 MB
   }
 
   // Carry springs over: both lists are in canonical order, so one merge pass suffices.

@@ -14,6 +14,8 @@
 
 namespace shearcell {
 
+class WorkerTeam;
+
 /// Spring history, one entry per listed pair (only touching pairs hold non-zero values).
 struct PairSprings {
   std::vector<double> xi_t, xi_r;
@@ -25,7 +27,10 @@ class NeighborList {
  public:
   /// `skin`: extra distance beyond touching. `keep_springs`: carry springs of pairs that
   /// stay listed. Wall-wall pairs are never listed.
-  void build(const DiscState& discs, const CellGeometry& geom, double skin, bool keep_springs);
+  /// A team (optional) lists the pairs of a slice of the first discs per thread; the list
+  /// is the same.
+  void build(const DiscState& discs, const CellGeometry& geom, double skin, bool keep_springs,
+             WorkerTeam* team = nullptr);
 
   /// Accumulates the motion since the last build; true when the list may be stale.
   /// `box_motion` bounds how far images moved (offset and box length changes).
@@ -45,6 +50,10 @@ class NeighborList {
   std::int64_t builds_ = 0;
   // scratch kept between builds to avoid reallocations
   std::vector<std::int32_t> cell_start_, cell_items_, candidates_;
+  struct Part {  // a thread's pairs while a team builds the list
+    std::vector<std::int32_t> first, second, candidates;
+  };
+  std::vector<Part> parts_;
 };
 
 }  // namespace shearcell

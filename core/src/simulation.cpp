@@ -265,7 +265,7 @@ struct Simulation::Impl {
     on_disc_shares([&](int, DiscRange r) { wrap_free_discs(world, r); });
 
     // 3. neighbour list
-    world.refresh_list();
+    world.refresh_list(team);
 
     // 4. forces, threshold
     const bool balancing = balance.tracker.balancing();

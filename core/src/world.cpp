@@ -60,13 +60,13 @@ std::optional<Failure> World::finish(BoundaryType type, double skin_setting) {
   return std::nullopt;
 }
 
-void World::refresh_list() {
+void World::refresh_list(WorkerTeam* team) {
   // A pair whose skin can close has |y separation| < 2 R_max + 4 u all along (u: the largest
   // displacement about the profile), so the profile moved it by at most strain times that.
   const double u = std::sqrt(max_disp2);
   const double profile_motion = sheared_strain * (2 * max_radius + 4 * u);
   if (!list.stale(u, box_motion + profile_motion)) return;
-  list.build(d, geometry(), skin, true);
+  list.build(d, geometry(), skin, true, team);
   std::fill(disp_x.begin(), disp_x.end(), 0.0);
   std::fill(disp_y.begin(), disp_y.end(), 0.0);
   max_disp2 = 0;

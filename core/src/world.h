@@ -19,6 +19,8 @@
 
 namespace shearcell {
 
+class WorkerTeam;
+
 struct World {
   DiscState d;
   CellState cell;
@@ -68,7 +70,7 @@ struct World {
   /// discs it rebuilt the list every ~20 steps.
   double streaming_rate() const { return lees_edwards() ? cell.shear_rate : 0.0; }
   /// Rebuilds the list once a disc or the box moved by more than the skin allows.
-  void refresh_list();
+  void refresh_list(WorkerTeam* team = nullptr);
 
   // readings of the state
   double solid_fraction() const;
