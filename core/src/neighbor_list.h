@@ -50,7 +50,7 @@ class NeighborList {
   std::int64_t builds_ = 0;
   // scratch kept between builds to avoid reallocations
   std::vector<std::int32_t> cell_start_, cell_items_, candidates_;
-  struct Part {  // a thread's pairs while a team builds the list
+  struct Part {  // a thread's pairs while a team builds the list (freed after each build)
     std::vector<std::int32_t> first, second, candidates;
   };
   std::vector<Part> parts_;

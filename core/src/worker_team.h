@@ -37,9 +37,11 @@ class WorkerTeam {
 /// kDiscsPerThread discs, at least 1, at most the hardware's threads. On the 2-core machine
 /// a second thread gave 0.56x of one at 1024 discs, 0.85x at 16384 and 1.10x at 262144
 /// (2026-12-21, docs/data/performance/threads-2026-12-21.txt); with the two-phase pass and
-/// the integration on the threads' shares, 1.47-1.57x at 262144 and 0.8-1.1x (too noisy to
-/// call) at 16384 (2026-12-23, threads-2026-12-23.txt). So a team is chosen from
-/// 2 x 2^17 = 262144 discs; the list build stays serial.
+/// the integration on the threads' shares, 1.47-1.57x at 262144 (2026-12-23,
+/// threads-2026-12-23.txt); with generated packings numbered along a Z-curve, 1.35-1.75x
+/// at 16384 but 0.6-1.2x at 1024, and half hours in which the machine runs two threads
+/// slower than one (docs/performance.md, 2026-12-23). So a team is chosen from
+/// 2 x 2^17 = 262144 discs.
 inline constexpr std::size_t kDiscsPerThread = std::size_t{1} << 17;
 int auto_thread_count(std::size_t discs);
 
