@@ -219,11 +219,14 @@ struct VirialSum {
   }
 };
 
-inline void reset_forces(DiscState& d, const LawParameters& params) {
-  std::fill(d.fx.begin(), d.fx.end(), 0.0);
-  std::fill(d.fy.begin(), d.fy.end(), 0.0);
-  std::fill(d.torque.begin(), d.torque.end(), 0.0);
-  params.threshold.reset_sums(d);
+/// Sizes the threshold sums its reading needs (magnitude_of_sum, sliding_only): a pass zeroes
+/// them with DiscSums::reset before it adds.
+inline void size_threshold_sums(DiscState& d, const LawParameters& params) {
+  if (params.threshold.normal_vector) {
+    d.normal_vector_x.resize(d.size());
+    d.normal_vector_y.resize(d.size());
+  }
+  if (params.threshold.rolling_apart) d.rolling_torque.resize(d.size());
 }
 
 /// Where a pass adds its contacts: the forces, the torques and the threshold's sums, as raw
@@ -248,7 +251,8 @@ struct DiscSums {
     sums.add(j, -1, o.f_n, o.nx, o.ny, o.r_ij, o.tau_roll);
     if constexpr (Tangential::enabled || Rolling::enabled) torque[j] += o.torque_j;
   }
-  /// Zeroes the discs [begin, end) (a thread's own, before anything is added to them).
+  /// Zeroes the discs [begin, end) before anything is added to them: all of them (the
+  /// serial pass), or a thread's own.
   void reset(std::size_t begin, std::size_t end) const {
     std::fill(fx + begin, fx + end, 0.0);
     std::fill(fy + begin, fy + end, 0.0);
@@ -281,7 +285,7 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
   constexpr bool writes = Mode != PassMode::probe;
   constexpr bool records = Mode == PassMode::record || Mode == PassMode::probe;
   const PairKernel<Normal, Tangential, Rolling, writes> kernel(params, d, list, geom, dt);
-  if constexpr (writes) reset_forces(d, params);
+  if constexpr (writes) size_threshold_sums(d, params);
   tally.clear();  // every sum starts afresh; the per-contact buffers keep their capacity
   if constexpr (records) {
     // The contact lists sized from a count first (output steps only): grown by doubling, a
@@ -300,6 +304,7 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
     else
       return 0;  // a probe adds nothing
   }();
+  if constexpr (writes) out.reset(0, d.size());
   const std::int32_t* const first = list.first_.data();
   const std::int32_t* const second = list.second_.data();
   const std::size_t pairs = list.size();
@@ -403,11 +408,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
   auto& slices = tally.slices;
   slices.resize(static_cast<std::size_t>(parts));
   share_out(list, n, slices);
-  if (params.threshold.normal_vector) {  // every entry is zeroed below
-    d.normal_vector_x.resize(n);
-    d.normal_vector_y.resize(n);
-  }
-  if (params.threshold.rolling_apart) d.rolling_torque.resize(n);
+  size_threshold_sums(d, params);  // every entry is zeroed below, by its owner
   const PairKernel<Normal, Tangential, Rolling> shared_kernel(params, d, list, geom, dt);
   const DiscSums<Tangential, Rolling> shared_out(d, params);
   const std::int32_t* const second = list.second_.data();

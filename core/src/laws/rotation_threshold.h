@@ -78,19 +78,6 @@ struct ThresholdPolicy {
            to_string(reading.reset) + ")";
   }
 
-  /// Zeroes the sums of one pass: S_i whenever a threshold acts (a scene without one sums
-  /// nothing and S_i keeps the zeros DiscState starts with), the others when the reading
-  /// needs them.
-  void reset_sums(DiscState& d) const {
-    if (!enabled) return;
-    std::fill(d.normal_sum.begin(), d.normal_sum.end(), 0.0);
-    if (normal_vector) {
-      d.normal_vector_x.assign(d.size(), 0.0);
-      d.normal_vector_y.assign(d.size(), 0.0);
-    }
-    if (rolling_apart) d.rolling_torque.assign(d.size(), 0.0);
-  }
-
   /// Once per stage: without a threshold no pass sums S_i, so it reads zero rather than a
   /// former stage's sums.
   void begin_stage(DiscState& d) const {
