@@ -101,17 +101,11 @@ void CellControl::barostat_drift(World& w, const double (&virial)[2][2]) {
   cell.ly = new_ly;
 }
 
-void CellControl::update_stress(World& w, const double (&virial)[2][2]) const {
-  const DiscState& d = w.d;
-  double kxx = 0, kyy = 0;
-  for (std::size_t i = 0; i < w.free_count; ++i) {
-    const double ux = d.vx[i] - w.streaming_vx(d.y[i]);
-    kxx += d.mass[i] * ux * ux;
-    kyy += d.mass[i] * d.vy[i] * d.vy[i];
-  }
+void CellControl::update_stress(World& w, const double (&virial)[2][2],
+                                const std::array<double, 2>& kinetic) const {
   const double v = cell_volume(w.cell, w.boundary);
-  w.cell.stress_xx = (virial[0][0] + kxx) / v;
-  w.cell.stress_yy = (virial[1][1] + kyy) / v;
+  w.cell.stress_xx = (virial[0][0] + kinetic[0]) / v;
+  w.cell.stress_yy = (virial[1][1] + kinetic[1]) / v;
 }
 
 }  // namespace shearcell

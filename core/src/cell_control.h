@@ -3,6 +3,9 @@
 // offset, and the total stress they respond to.
 #pragma once
 
+#include <array>
+#include <cstddef>
+
 #include "shearcell/scene.h"
 #include "world.h"
 
@@ -36,8 +39,15 @@ class CellControl {
   /// the contact sum of the last pass, for the work the scaling did.
   void barostat_drift(World& w, const double (&virial)[2][2]);
   /// Total stress xx, yy of the last pass (contacts + kinetic), for the barostat and the
-  /// pressure criteria.
-  void update_stress(World& w, const double (&virial)[2][2]) const;
+  /// pressure criteria. `kinetic`: the sums of kinetic_stress_terms over the free discs.
+  void update_stress(World& w, const double (&virial)[2][2],
+                     const std::array<double, 2>& kinetic) const;
+  /// Free disc i's kinetic stress terms, m u_x^2 and m u_y^2 (u about the streaming profile).
+  static std::array<double, 2> kinetic_stress_terms(const World& w, std::size_t i) {
+    const DiscState& d = w.d;
+    const double ux = d.vx[i] - w.streaming_vx(d.y[i]);
+    return {d.mass[i] * ux * ux, d.mass[i] * d.vy[i] * d.vy[i]};
+  }
   /// Work the box scaling did on the grains since the last call.
   double take_box_work() {
     const double work = box_work_;

@@ -42,17 +42,13 @@ void EnergyLedger::begin_stage(const Stage* st, const World& w, const LawParamet
 }
 
 double EnergyLedger::boundary_work_of_step(const World& w, const double (&virial)[2][2],
-                                           double box_work, double dt) {
-  const DiscState& d = w.d;
+                                           double kinetic_xy, double box_work, double dt) {
   const CellState& cell = w.cell;
   double load[2] = {0, 0}, work = box_work;
   if (w.walls()) {
     load[0] = cell.wall_fx;
     load[1] = cell.wall_fy;
   } else if (lees_edwards_shear(w)) {
-    double kinetic_xy = 0;
-    for (std::size_t i = 0; i < w.free_count; ++i)
-      kinetic_xy += d.mass[i] * (d.vx[i] - w.streaming_vx(d.y[i])) * d.vy[i];
     load[0] = virial[0][1] + kinetic_xy;
   }
   const double mean[2] = {have_load_ ? 0.5 * (previous_load_[0] + load[0]) : load[0],

@@ -30,8 +30,14 @@ class EnergyLedger {
   /// Work the boundaries did on the grains in the step just taken (trapezoidal in the load):
   /// the top wall through its contacts; the Lees-Edwards images through the shear stress,
   /// -gamma_dot (sum f_x d_y + sum m u_x u_y) dt; the barostat through the box scaling.
-  double boundary_work_of_step(const World& w, const double (&virial)[2][2], double box_work,
-                               double dt);
+  /// `kinetic_xy`: the sum of kinetic_shear_term over the free discs (Lees-Edwards only).
+  double boundary_work_of_step(const World& w, const double (&virial)[2][2], double kinetic_xy,
+                               double box_work, double dt);
+  /// Free disc i's m u_x u_y (u about the streaming profile).
+  static double kinetic_shear_term(const World& w, std::size_t i) {
+    const DiscState& d = w.d;
+    return d.mass[i] * (d.vx[i] - w.streaming_vx(d.y[i])) * d.vy[i];
+  }
 
  private:
   double previous_load_[2] = {0, 0};  ///< wall force or LE shear stress sum

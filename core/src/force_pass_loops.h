@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "disc_block_sums.h"
 #include "force_pass.h"
 
 namespace shearcell {
@@ -364,7 +365,8 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
 
 /// Splits the discs and the pairs between the `parts` threads of a team: thread t owns the
 /// discs [disc_begin, disc_end) and the pairs whose first disc it owns (the list is sorted
-/// by first disc), about an equal share of the pairs each. A low index owns more pairs
+/// by first disc), about an equal share of the pairs each, cut on the block boundaries of
+/// the per-disc sums (disc_block_sums.h). A low index owns more pairs
 /// (its partners come after it), so equal shares of the discs would give the first thread
 /// three quarters of the pairs of a packing in random order.
 inline void share_out(const NeighborList& list, std::size_t discs,
@@ -378,7 +380,9 @@ inline void share_out(const NeighborList& list, std::size_t discs,
       disc = discs;
     } else {
       const std::size_t k = slice(list.size(), t + 1, parts).first;  // the share's end
-      disc = k < list.size() ? std::max(disc, static_cast<std::size_t>(list.first_[k])) : discs;
+      disc = k < list.size() ? std::max(disc, nearest_block_boundary(
+                                                  static_cast<std::size_t>(list.first_[k]), discs))
+                             : discs;
     }
     s.disc_end = disc;
     auto first_pair_of = [&](std::size_t d) {

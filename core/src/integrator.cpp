@@ -98,9 +98,9 @@ void wrap_free_discs(World& w, DiscRange range) {
   }
 }
 
-void drag_free_discs(World& w, double factor) {
+void drag_free_discs(World& w, double factor, DiscRange range) {
   DiscState& d = w.d;
-  for (std::size_t i = 0; i < w.free_count; ++i) {
+  for (std::size_t i = range.begin, end = free_end(w, range); i < end; ++i) {
     d.vx[i] *= factor;
     d.vy[i] *= factor;
     d.omega[i] *= factor;

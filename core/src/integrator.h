@@ -39,7 +39,7 @@ inline void wrap_free_discs(World& w) {
   wrap_free_discs(w, {0, w.size()});
 }
 
-/// v, omega *= factor for the free discs.
-void drag_free_discs(World& w, double factor);
+/// v, omega *= factor for the free discs of `range`.
+void drag_free_discs(World& w, double factor, DiscRange range);
 
 }  // namespace shearcell

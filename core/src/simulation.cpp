@@ -9,10 +9,12 @@
 #include "shearcell/simulation.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
 #include "cell_control.h"
+#include "disc_block_sums.h"
 #include "energy_ledger.h"
 #include "force_pass.h"
 #include "instability.h"
@@ -68,6 +70,11 @@ struct Simulation::Impl {
   Clock::time_point started;
   WorkerTeam* team = nullptr;         ///< set while run() is on its way
   std::vector<double> share_results;  ///< one per thread of on_disc_shares
+  struct StepSums {                   // the per-disc sums of a step, summed on the threads' shares
+    BlockSums<2> before_threshold;    ///< rotational energy, m u_x u_y
+    BlockSums<1> after_threshold;     ///< rotational energy
+    BlockSums<2> kinetic_stress;      ///< m u_x^2, m u_y^2
+  } step_sums;
 
   /// Calls f(t, range) for each thread's discs: on a team, the shares of the last threaded
   /// pass, so that a thread advances the discs whose forces it summed and they stay in its
@@ -275,27 +282,53 @@ struct Simulation::Impl {
     (record        ? pass_record
      : need_virial ? pass_virial
                    : pass_forces)(world.d, world.list, world.geometry(), laws, dt, tally, team);
-    const bool threshold = laws.threshold.enabled;
-    const double spin_before = balancing && threshold ? world.rotational_energy() : 0.0;
-    laws.threshold.apply(world.d, world.free_count);
+    // The ledger's sums on the threads, beside the threshold: the spin before and after it
+    // (its reset of the spin is dissipation too) and the Lees-Edwards kinetic shear stress.
+    const bool spin_sums = balancing && laws.threshold.enabled;
+    const bool shear_sum = balancing && lees_edwards_shear(world);
+    const std::size_t free = world.free_count;
+    laws::ThresholdPolicy::size_for_apply(world.d);
+    step_sums.before_threshold.size_for(world.size());
+    step_sums.after_threshold.size_for(world.size());
+    on_disc_shares([&](int, DiscRange r) {
+      if (spin_sums || shear_sum)
+        step_sums.before_threshold.add(r.begin, r.end, free, [&](std::size_t i) {
+          return std::array<double, 2>{
+              spin_sums ? world.rotational_energy_of(i) : 0.0,
+              shear_sum ? EnergyLedger::kinetic_shear_term(world, i) : 0.0};
+        });
+      laws.threshold.apply(world.d, free, r.begin, r.end);
+      if (spin_sums)
+        step_sums.after_threshold.add(r.begin, r.end, free, [&](std::size_t i) {
+          return std::array<double, 1>{world.rotational_energy_of(i)};
+        });
+    });
     wall_control.update_forces(world);
     const double box_work = cells.take_box_work();
     if (balancing) {
-      // The threshold's reset of the spin is dissipation too.
-      const double blocked = threshold ? spin_before - world.rotational_energy() : 0.0;
-      balance.tracker.add_step(balance.boundary_work_of_step(world, tally.virial, box_work, dt),
-                               tally.dissipated + blocked);
+      const auto [spin_before, kinetic_xy] = step_sums.before_threshold.total();
+      const double blocked = spin_sums ? spin_before - step_sums.after_threshold.total()[0] : 0.0;
+      balance.tracker.add_step(
+          balance.boundary_work_of_step(world, tally.virial, kinetic_xy, box_work, dt),
+          tally.dissipated + blocked);
     }
 
-    // 5. second half kick
+    // 5. second half kick (and a compression's drag), and the kinetic stress after them
+    const bool drag = st && st->kind == StageKind::compress;
+    const double drag_factor =
+        drag ? std::exp(-dt / (kCompressionDragContactTimes * times.contact_time())) : 1.0;
+    step_sums.kinetic_stress.size_for(world.size());
     on_disc_shares([&](int t, DiscRange r) {
       share_results[static_cast<std::size_t>(t)] = second_kick(world, dt, spin, r);
+      if (drag) drag_free_discs(world, drag_factor, r);
+      if (need_virial)
+        step_sums.kinetic_stress.add(r.begin, r.end, free, [&](std::size_t i) {
+          return CellControl::kinetic_stress_terms(world, i);
+        });
     });
     double check = 0;
     for (const double sum : share_results) check += sum;
-    if (st && st->kind == StageKind::compress)
-      drag_free_discs(world, std::exp(-dt / (kCompressionDragContactTimes * times.contact_time())));
-    if (need_virial) cells.update_stress(world, tally.virial);
+    if (need_virial) cells.update_stress(world, tally.virial, step_sums.kinetic_stress.total());
     if (cells.barostat()) cells.barostat_kick(world, half);
     if (!compressing) wall_control.kick(world, half);
     if (world.walls()) wall_control.glue_vertical_velocity(world);

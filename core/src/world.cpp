@@ -80,7 +80,7 @@ double World::solid_fraction() const {
 
 double World::rotational_energy() const {
   double e = 0;
-  for (std::size_t i = 0; i < free_count; ++i) e += 0.5 * d.inertia[i] * d.omega[i] * d.omega[i];
+  for (std::size_t i = 0; i < free_count; ++i) e += rotational_energy_of(i);
   return e;
 }
 

@@ -77,6 +77,9 @@ struct World {
   /// the profile's x velocity at height y
   double streaming_vx(double y) const { return streaming_velocity(cell, boundary, y); }
   double rotational_energy() const;  ///< of the free discs
+  double rotational_energy_of(std::size_t i) const {
+    return 0.5 * d.inertia[i] * d.omega[i] * d.omega[i];
+  }
   /// Kinetic energy per free disc, about the streaming profile, spin included.
   double kinetic_energy_per_disc() const;
   /// The pressure the boundary holds: the top wall's load / L_x, or (s_xx + s_yy) / 2.

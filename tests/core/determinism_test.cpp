@@ -134,21 +134,38 @@ TEST(Determinism, ThreadCountDoesNotChangeTheRunOfAReadingWithEverySum) {
   }
 }
 
+// The energy ledger's per-disc sums (the spin the threshold blocks, the kinetic shear
+// stress of the boundary work) and the kinetic stress of the barostat are summed on the
+// threads too: the balance is the same to the bit.
 TEST(Determinism, ThreadCountDoesNotChangeTheRun) {
   for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
     Scene scene = generated_scene(type, 11);
     std::uint64_t reference = 0;
+    EnergyBalance balance;
     for (int threads : {1, 2, 3}) {
       EngineOptions options;
       options.threads = threads;
       Simulation sim(scene, options);
       RunObserver none;
       CancelToken cancel;
-      ASSERT_EQ(sim.run(none, cancel).status, RunStatus::succeeded);
-      if (threads == 1)
+      const RunResult r = sim.run(none, cancel);
+      ASSERT_EQ(r.status, RunStatus::succeeded);
+      const EnergyBalance& e = r.diagnostics.energy;
+      if (threads == 1) {
         reference = sim.state_hash();
-      else
-        EXPECT_EQ(sim.state_hash(), reference) << threads << " threads, " << to_string(type);
+        balance = e;
+        EXPECT_GT(e.steps, 1000) << "the shear's balance is kept";
+        EXPECT_GT(e.dissipation, 0);
+        if (type == BoundaryType::lees_edwards) {
+          EXPECT_NE(e.boundary_work, 0);
+        }
+        continue;
+      }
+      const std::string what = std::to_string(threads) + " threads, " + to_string(type);
+      EXPECT_EQ(sim.state_hash(), reference) << what;
+      EXPECT_EQ(e.boundary_work, balance.boundary_work) << what;
+      EXPECT_EQ(e.dissipation, balance.dissipation) << what;
+      EXPECT_EQ(e.kinetic_change, balance.kinetic_change) << what;
     }
   }
 }

@@ -117,10 +117,9 @@ struct ThresholdPolicy {
       const double resistance = lever_r_ij ? sum : d.radius[i] * sum;
       const bool block = std::abs(torque) < mu_c * resistance;
       d.blocked[i] = block;
-      if (block) {
-        if (zero_torque) d.torque[i] = 0;
-        if (zero_omega) d.omega[i] = 0;
-      }
+      // Stores without a branch: whether a disc is blocked has no pattern to predict.
+      d.torque[i] = block && zero_torque ? 0.0 : d.torque[i];
+      d.omega[i] = block && zero_omega ? 0.0 : d.omega[i];
     }
   }
 };
