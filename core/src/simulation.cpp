@@ -70,10 +70,16 @@ struct Simulation::Impl {
   Clock::time_point started;
   WorkerTeam* team = nullptr;         ///< set while run() is on its way
   std::vector<double> share_results;  ///< one per thread of on_disc_shares
-  struct StepSums {                   // the per-disc sums of a step, summed on the threads' shares
-    BlockSums<2> before_threshold;    ///< rotational energy, m u_x u_y
-    BlockSums<1> after_threshold;     ///< rotational energy
-    BlockSums<2> kinetic_stress;      ///< m u_x^2, m u_y^2
+  /// The per-disc sums of a step, summed on the threads' shares.
+  struct StepSums {
+    BlockSums<2> before_threshold;  ///< rotational energy, m u_x u_y
+    BlockSums<1> after_threshold;   ///< rotational energy
+    BlockSums<2> kinetic_stress;    ///< m u_x^2, m u_y^2
+    void size_for(std::size_t discs) {
+      before_threshold.size_for(discs);
+      after_threshold.size_for(discs);
+      kinetic_stress.size_for(discs);
+    }
   } step_sums;
 
   /// Calls f(t, range) for each thread's discs: on a team, the shares of the last threaded
@@ -274,7 +280,7 @@ struct Simulation::Impl {
     // 3. neighbour list
     world.refresh_list(team);
 
-    // 4. forces, threshold
+    // 4. forces
     const bool balancing = balance.tracker.balancing();
     const bool need_virial = cells.barostat() || compressing || record ||
                              (st && st->until.pressure_tolerance) ||
@@ -282,15 +288,19 @@ struct Simulation::Impl {
     (record        ? pass_record
      : need_virial ? pass_virial
                    : pass_forces)(world.d, world.list, world.geometry(), laws, dt, tally, team);
-    // The ledger's sums on the threads, beside the threshold: the spin before and after it
-    // (its reset of the spin is dissipation too) and the Lees-Edwards kinetic shear stress.
+    // 5. on each thread's discs, whose forces its pass made final: the threshold, the second
+    // half kick (and a compression's drag). Beside them the ledger's sums, the spin before
+    // and after the threshold (its reset of the spin is dissipation too) and the
+    // Lees-Edwards kinetic shear stress, and the kinetic stress after the kick.
     const bool spin_sums = balancing && laws.threshold.enabled;
     const bool shear_sum = balancing && lees_edwards_shear(world);
+    const bool drag = st && st->kind == StageKind::compress;
+    const double drag_factor =
+        drag ? std::exp(-dt / (kCompressionDragContactTimes * times.contact_time())) : 1.0;
     const std::size_t free = world.free_count;
     laws::ThresholdPolicy::size_for_apply(world.d);
-    step_sums.before_threshold.size_for(world.size());
-    step_sums.after_threshold.size_for(world.size());
-    on_disc_shares([&](int, DiscRange r) {
+    step_sums.size_for(world.size());
+    on_disc_shares([&](int t, DiscRange r) {
       if (spin_sums || shear_sum)
         step_sums.before_threshold.add(r.begin, r.end, free, [&](std::size_t i) {
           return std::array<double, 2>{
@@ -302,6 +312,12 @@ struct Simulation::Impl {
         step_sums.after_threshold.add(r.begin, r.end, free, [&](std::size_t i) {
           return std::array<double, 1>{world.rotational_energy_of(i)};
         });
+      share_results[static_cast<std::size_t>(t)] = second_kick(world, dt, spin, r);
+      if (drag) drag_free_discs(world, drag_factor, r);
+      if (need_virial)
+        step_sums.kinetic_stress.add(r.begin, r.end, free, [&](std::size_t i) {
+          return CellControl::kinetic_stress_terms(world, i);
+        });
     });
     wall_control.update_forces(world);
     const double box_work = cells.take_box_work();
@@ -312,20 +328,6 @@ struct Simulation::Impl {
           balance.boundary_work_of_step(world, tally.virial, kinetic_xy, box_work, dt),
           tally.dissipated + blocked);
     }
-
-    // 5. second half kick (and a compression's drag), and the kinetic stress after them
-    const bool drag = st && st->kind == StageKind::compress;
-    const double drag_factor =
-        drag ? std::exp(-dt / (kCompressionDragContactTimes * times.contact_time())) : 1.0;
-    step_sums.kinetic_stress.size_for(world.size());
-    on_disc_shares([&](int t, DiscRange r) {
-      share_results[static_cast<std::size_t>(t)] = second_kick(world, dt, spin, r);
-      if (drag) drag_free_discs(world, drag_factor, r);
-      if (need_virial)
-        step_sums.kinetic_stress.add(r.begin, r.end, free, [&](std::size_t i) {
-          return CellControl::kinetic_stress_terms(world, i);
-        });
-    });
     double check = 0;
     for (const double sum : share_results) check += sum;
     if (need_virial) cells.update_stress(world, tally.virial, step_sums.kinetic_stress.total());
