@@ -23,6 +23,17 @@ int wrap_index(long c, int n) {
 
 }  // namespace
 
+double NeighborList::crossing_share(std::size_t discs, int parts) const {
+  if (first_.empty() || parts < 2) return 0;
+  const auto part_of = [&](std::int32_t disc) {
+    return static_cast<std::size_t>(disc) * static_cast<std::size_t>(parts) / discs;
+  };
+  std::size_t crossing = 0;
+  for (std::size_t k = 0; k < first_.size(); ++k)
+    crossing += part_of(first_[k]) != part_of(second_[k]);
+  return static_cast<double>(crossing) / static_cast<double>(first_.size());
+}
+
 void NeighborList::build(const DiscState& discs, const CellGeometry& geom, double skin,
                          bool keep_springs, WorkerTeam* team) {
   skin_ = skin;

@@ -39,6 +39,11 @@ class NeighborList {
   std::int64_t builds() const { return builds_; }
 
   std::size_t size() const { return first_.size(); }
+  /// The share of the listed pairs whose discs fall in different ones of `parts` equal
+  /// slices of the discs: about what a team of `parts` threads hands over between them.
+  /// Small when the discs are numbered along a space-filling curve (a slice is a compact
+  /// region), 1 - 1/parts when they are numbered at random.
+  double crossing_share(std::size_t discs, int parts) const;
   std::vector<std::int32_t> first_, second_;  ///< pair k = (first_[k], second_[k])
   PairSprings springs;
   /// Active springs as a list (for checkpoints) and back.

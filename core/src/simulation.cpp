@@ -442,10 +442,18 @@ struct Simulation::Impl {
     return result;
   }
 
+  /// auto_thread_count for this packing: its discs, and how its numbering would cut its
+  /// pairs between the threads of the team their count alone would give.
+  int automatic_thread_count() const {
+    const int by_count = auto_thread_count(world.size());
+    if (by_count < 2) return 1;
+    return auto_thread_count(world.size(), world.list.crossing_share(world.size(), by_count));
+  }
+
   RunResult run_protocol(RunObserver& obs, const CancelToken& cancel) {
     started = Clock::now();
     // The team lives for this call only; every return below ends it.
-    WorkerTeam workers(options.threads > 0 ? options.threads : auto_thread_count(world.size()));
+    WorkerTeam workers(options.threads > 0 ? options.threads : automatic_thread_count());
     struct TeamScope {
       WorkerTeam*& slot;
       ~TeamScope() { slot = nullptr; }

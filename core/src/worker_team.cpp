@@ -15,7 +15,8 @@ void wait_until(Ready ready) {
 
 }  // namespace
 
-int auto_thread_count(std::size_t discs) {
+int auto_thread_count(std::size_t discs, double crossing_share) {
+  if (crossing_share > kMaxCrossingShare) return 1;
   const auto hardware = static_cast<std::size_t>(std::max(1u, std::thread::hardware_concurrency()));
   return static_cast<int>(std::clamp<std::size_t>(discs / kDiscsPerThread, 1, hardware));
 }

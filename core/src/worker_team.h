@@ -34,16 +34,18 @@ class WorkerTeam {
 };
 
 /// The team for `discs` discs when the caller leaves the count open: one thread per
-/// kDiscsPerThread discs, at least 1, at most the hardware's threads. On the 2-core machine
-/// a second thread gave 0.56x of one at 1024 discs, 0.85x at 16384 and 1.10x at 262144
-/// (2026-12-21, docs/data/performance/threads-2026-12-21.txt); with the two-phase pass and
-/// the integration on the threads' shares, 1.47-1.57x at 262144 (2026-12-23,
-/// threads-2026-12-23.txt); with generated packings numbered along a Z-curve, 1.35-1.75x
-/// at 16384 but 0.6-1.2x at 1024, and half hours in which the machine runs two threads
-/// slower than one (docs/performance.md, 2026-12-23). So a team is chosen from
-/// 2 x 2^17 = 262144 discs.
-inline constexpr std::size_t kDiscsPerThread = std::size_t{1} << 17;
-int auto_thread_count(std::size_t discs);
+/// kDiscsPerThread discs, at least 1, at most the hardware's threads, and 1 when more than
+/// kMaxCrossingShare of the listed pairs would cross between the threads' shares
+/// (`crossing_share`, NeighborList::crossing_share for that team): a packing listed in
+/// random order, whose every thread reads and hands over the others' discs (0.77x of one
+/// thread at 16384 discs, 2026-12-23). On the 2-core machine, on packings numbered along a
+/// Z-curve, with the step's sums on the threads' shares, 2 threads against 1 gave
+/// 1.24, 1.24, 0.60x at 1024 discs, 1.67, 1.68, 1.10x at 4096 and 1.81, 1.85, 1.59x at
+/// 16384 (three rounds, the last in one of the machine's slow half hours for two threads;
+/// docs/data/performance/threads-2026-12-24.txt). So a team is chosen from 16384 discs.
+inline constexpr std::size_t kDiscsPerThread = 8192;
+inline constexpr double kMaxCrossingShare = 0.05;
+int auto_thread_count(std::size_t discs, double crossing_share = 0);
 
 /// [begin, end) of part `part` of `parts` equal slices of n items.
 inline std::pair<std::size_t, std::size_t> slice(std::size_t n, int part, int parts) {

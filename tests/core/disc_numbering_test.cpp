@@ -12,10 +12,13 @@
 #include <utility>
 #include <vector>
 
+#include "cell_geometry.h"
+#include "neighbor_list.h"
 #include "packing_generator.h"
 #include "random_stream.h"
 #include "scene_factory.h"
 #include "shearcell/disc_state.h"
+#include "worker_team.h"
 
 namespace shearcell {
 namespace {
@@ -97,6 +100,31 @@ TEST(DiscNumbering, NeighboursGetNearNumbers) {
   EXPECT_GT(far_before, 0.4);
   EXPECT_LT(step_after, 3.0);
   EXPECT_LT(far_after, 0.1);
+}
+
+// What the automatic thread count reads (auto_thread_count): the listed pairs that two or
+// four threads' shares would cut, in random order and along the curve.
+TEST(DiscNumbering, AlongTheCurveFewListedPairsCrossBetweenThreadsShares) {
+  DiscState d = shuffled_grid(64, 4);  // 4096 discs in a periodic square of side 128
+  CellGeometry geom;
+  geom.lx = geom.ly = 128;
+  NeighborList list;
+  list.build(d, geom, 1.5, false);
+  ASSERT_GT(list.size(), d.size());
+  // At random, a pair's discs fall in different halves half the time, in different
+  // quarters three times in four.
+  EXPECT_NEAR(list.crossing_share(d.size(), 2), 0.5, 0.05);
+  EXPECT_NEAR(list.crossing_share(d.size(), 4), 0.75, 0.05);
+  EXPECT_GT(auto_thread_count(d.size(), list.crossing_share(d.size(), 2)), 0);
+  EXPECT_EQ(auto_thread_count(1 << 20, list.crossing_share(d.size(), 2)), 1)
+      << "a team for a packing in random order";
+  d.renumber_along_z_curve(d.size(), 2.0, 0.0);
+  list.build(d, geom, 1.5, false);
+  // Along the curve a half is a compact region: the pairs across its edges (about 2 x 128
+  // sites' worth, with the periodic seam) of some 2 x 4096.
+  EXPECT_LT(list.crossing_share(d.size(), 2), 0.05);
+  EXPECT_LT(list.crossing_share(d.size(), 4), kMaxCrossingShare * 2);
+  EXPECT_EQ(list.crossing_share(d.size(), 1), 0.0);
 }
 
 TEST(DiscNumbering, OnlyTheFrontIsRenumbered) {

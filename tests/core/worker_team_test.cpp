@@ -14,12 +14,21 @@ namespace {
 TEST(WorkerTeam, AutomaticThreadCountIsOneForSmallScenesAndGrowsWithTheDiscs) {
   const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   EXPECT_EQ(auto_thread_count(0), 1);
-  EXPECT_EQ(auto_thread_count(1024), 1);
-  EXPECT_EQ(auto_thread_count(147456), 1);  // 2 threads measured 0.98x of one here
-  EXPECT_EQ(auto_thread_count(262144), std::min(2, hardware));  // and 1.10x here
+  EXPECT_EQ(auto_thread_count(1024), 1);  // 2 threads measured 0.60x of one here
+  EXPECT_EQ(auto_thread_count(4096), 1);  // and 1.10x in a slow half hour
+  EXPECT_EQ(auto_thread_count(16384), std::min(2, hardware));  // and at least 1.59x here
   EXPECT_EQ(auto_thread_count(2 * kDiscsPerThread - 1), 1);
   EXPECT_EQ(auto_thread_count(2 * kDiscsPerThread), std::min(2, hardware));
   EXPECT_EQ(auto_thread_count(std::size_t{1} << 30), hardware);
+}
+
+TEST(WorkerTeam, AutomaticThreadCountIsOneWhenTheSharesWouldCutManyPairs) {
+  const std::size_t many = std::size_t{1} << 30;
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  EXPECT_EQ(auto_thread_count(many, 0.01), hardware);
+  EXPECT_EQ(auto_thread_count(many, kMaxCrossingShare), hardware);
+  EXPECT_EQ(auto_thread_count(many, 0.06), 1);
+  EXPECT_EQ(auto_thread_count(many, 0.5), 1) << "numbered at random";
 }
 
 TEST(WorkerTeam, ATeamRunsEveryTaskOnce) {

@@ -112,8 +112,8 @@ struct RunResult {
 };
 
 struct EngineOptions {
-  /// threads for the step (the force pass, the integration and the threshold; the list
-  /// build is serial); 0: chosen from the disc count
+  /// threads for the step (the list build, the force pass, the integration and the
+  /// threshold); 0: chosen from the disc count and how the discs are numbered
   /// (auto_thread_count in worker_team.h: 1 thread where a team would not pay)
   int threads = 1;
   double progress_interval_s = 0.5;  ///< wall seconds between progress callbacks
