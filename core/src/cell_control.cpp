@@ -51,7 +51,6 @@ void CellControl::compress_at_rate(World& w, const Stage& st) {
   double f = factor;
   if (target_area > 0) f = std::max(f, std::sqrt(target_area / area));
   if (f >= 1) return;
-  const double old_lx = cell.lx, old_ly = cell.ly;
   for (std::size_t i = 0; i < d.size(); ++i) {
     d.x[i] *= f;
     d.y[i] *= f;
@@ -59,7 +58,7 @@ void CellControl::compress_at_rate(World& w, const Stage& st) {
   cell.lx *= f;
   cell.ly *= f;
   cell.le_offset *= f;
-  w.box_motion += (old_lx - cell.lx) + (old_ly - cell.ly);
+  w.affine_contraction /= f;  // discs, images and offset scaled alike (World::refresh_list)
 }
 
 void CellControl::advance_lees_edwards(World& w) const {
@@ -95,7 +94,8 @@ void CellControl::barostat_drift(World& w, const double (&virial)[2][2]) {
     d.x[i] *= sx;
     d.y[i] *= sy;
   }
-  w.box_motion += std::abs(new_lx - cell.lx) + std::abs(new_ly - cell.ly);
+  // Affine in each direction: only the stronger contraction brings pairs closer.
+  w.affine_contraction /= std::min({sx, sy, 1.0});
   cell.le_offset *= sx;
   cell.lx = new_lx;
   cell.ly = new_ly;

@@ -63,8 +63,13 @@ std::optional<Failure> World::finish(BoundaryType type, double skin_setting) {
 void World::refresh_list(WorkerTeam* team) {
   // A pair whose skin can close has |y separation| < 2 R_max + 4 u all along (u: the largest
   // displacement about the profile), so the profile moved it by at most strain times that.
+  // An affine scaling by F < 1 of the discs and their images closes a pair that can come
+  // to touch, separated by at most (2 R_max + 2 u) / F, by (1/F - 1) times that: the
+  // same bound with the contraction for the strain. Counted as the cell's change of
+  // length, a compression of 16384 discs rebuilt the list every ~20 steps.
   const double u = std::sqrt(max_disp2);
-  const double profile_motion = sheared_strain * (2 * max_radius + 4 * u);
+  const double profile_motion =
+      (sheared_strain + (affine_contraction - 1)) * (2 * max_radius + 4 * u);
   if (!list.stale(u, box_motion + profile_motion)) return;
   list.build(d, geometry(), skin, true, team);
   std::fill(disp_x.begin(), disp_x.end(), 0.0);
@@ -72,6 +77,7 @@ void World::refresh_list(WorkerTeam* team) {
   max_disp2 = 0;
   box_motion = 0;
   sheared_strain = 0;
+  affine_contraction = 1;
 }
 
 double World::solid_fraction() const {

@@ -33,10 +33,11 @@ struct World {
   double mean_diameter = 1, free_area = 0, skin = 0;
 
   // neighbour-list bookkeeping since the last build: the discs' displacements (about the
-  // streaming profile under Lees-Edwards, see streaming_rate()), how far images moved, and
-  // the Lees-Edwards strain
+  // streaming profile under Lees-Edwards, see streaming_rate()), how far images moved, the
+  // Lees-Edwards strain, and how far the periodic cell's affine scalings (compression,
+  // barostat) shrank a distance: the product of 1/f over the steps' factors f < 1
   std::vector<double> disp_x, disp_y;
-  double max_disp2 = 0, box_motion = 0, sheared_strain = 0;
+  double max_disp2 = 0, box_motion = 0, sheared_strain = 0, affine_contraction = 1;
   double max_radius = 0;
 
   bool walls() const { return boundary == BoundaryType::walls; }

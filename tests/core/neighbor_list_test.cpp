@@ -1,6 +1,7 @@
-// The neighbour list under Lees-Edwards shear: it is rebuilt when the motion about the
-// streaming profile (plus the profile's shear of the pairs) could close a skin, not when
-// the absolute motion could, so a tall sheared cell rebuilds rarely; and it never misses a
+// The neighbour list under Lees-Edwards shear, a compression and a barostat: it is rebuilt
+// when the motion about the streaming profile (plus the profile's shear of the pairs, or
+// the cell's contraction of them) could close a skin, not when the absolute motion could,
+// so a tall sheared or a large compressed cell rebuilds rarely; and it never misses a
 // touching pair, which a brute-force search over all pairs checks every few steps.
 #include <gtest/gtest.h>
 
@@ -87,6 +88,95 @@ TEST(NeighborList, LeesEdwardsShearRebuildsOnTheMotionAboutTheProfileAndMissesNo
   // (Without that bound the list misses contacts: the brute-force check fails.)
   EXPECT_LT(w.list.builds(), steps / 30) << "builds: " << w.list.builds();
   EXPECT_GE(w.list.builds(), 3);  // the list does go stale, and is rebuilt
+}
+
+/// Asserts that every touching pair of `w` is listed; returns how many there are.
+std::int64_t check_every_contact_listed(const World& w, std::int64_t step) {
+  std::set<std::pair<std::int32_t, std::int32_t>> listed;
+  for (std::size_t k = 0; k < w.list.size(); ++k)
+    listed.insert({w.list.first_[k], w.list.second_[k]});
+  const auto touching = touching_pairs(w);
+  for (const auto& p : touching)
+    EXPECT_TRUE(listed.count(p)) << "step " << step << ": touching pair " << p.first << "-"
+                                 << p.second << " is not listed";
+  return static_cast<std::int64_t>(touching.size());
+}
+
+/// 1500 discs with random velocities of size `noise` in a periodic 60 x 60 cell.
+World dilute_periodic_world(double noise) {
+  World w;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  w.cell.lx = w.cell.ly = 60;
+  for (int k = 0; k < 1500; ++k) {
+    const auto i = w.d.add(w.cell.lx * unit(rng), w.cell.ly * unit(rng), 0.25 + 0.25 * unit(rng),
+                           1.0, DiscKind::free);
+    w.d.vx[i] = noise * (2 * unit(rng) - 1);
+    w.d.vy[i] = noise * (2 * unit(rng) - 1);
+  }
+  EXPECT_FALSE(w.finish(BoundaryType::lees_edwards, 0.15));
+  w.list.build(w.d, w.geometry(), w.skin, false);
+  return w;
+}
+
+// A compression scales the discs and their images alike: a pair that can come to touch
+// closes by the contraction times its separation, not by the cell's change of length. The
+// cell of 60 shrinks by 0.12 per step at first, about the skin: counted as the images'
+// motion, the list was rebuilt on every step.
+TEST(NeighborList, APeriodicCompressionRebuildsOnItsContractionAndMissesNoContact) {
+  Scene scene;
+  scene.boundary.type = BoundaryType::lees_edwards;
+  CellControl cells(scene);
+  const double dt = 0.01;
+  cells.set_times({dt, 0.005});  // a contraction of 0.2% per step
+  Stage st;
+  st.kind = StageKind::compress;
+  st.solid_fraction = 0.5;
+  World w = dilute_periodic_world(0.05);
+  const double l0 = w.cell.lx;
+  std::int64_t checked = 0;
+  const std::int64_t steps = 400;
+  for (std::int64_t step = 1; step <= steps; ++step) {
+    kick_and_drift(w, dt, {});
+    cells.compress_at_rate(w, st);
+    wrap_free_discs(w);
+    w.refresh_list();
+    if (step % 10 == 0) checked += check_every_contact_listed(w, step);
+  }
+  EXPECT_LT(w.cell.lx, 0.7 * l0) << "the cell was compressed to the solid fraction";
+  EXPECT_GT(checked, 5000) << "the contacts the compression made were checked";
+  // A build about every 0.15 / (0.002 x (2 R_max + 4 u)) ~ 70 steps, and more often as the
+  // contraction is measured from each build.
+  EXPECT_LT(w.list.builds(), steps / 20) << "builds: " << w.list.builds();
+  EXPECT_GE(w.list.builds(), 4);
+}
+
+// The barostat's drift scales each direction on its own: the stronger contraction bounds
+// how far a pair closes; an expansion closes none.
+TEST(NeighborList, ABarostatDriftRebuildsOnItsContractionAndMissesNoContact) {
+  Scene scene;
+  scene.boundary.type = BoundaryType::lees_edwards;
+  CellControl cells(scene);
+  const double dt = 0.01;
+  cells.set_times({dt, 0.005});
+  cells.configure(true, true);
+  World w = dilute_periodic_world(0.05);
+  w.cell.lx_velocity = -6;  // x shrinks by 0.1% of 60 per step, y grows
+  w.cell.ly_velocity = 3;
+  std::int64_t checked = 0;
+  const std::int64_t steps = 400;
+  const double virial[2][2] = {{0, 0}, {0, 0}};
+  for (std::int64_t step = 1; step <= steps; ++step) {
+    kick_and_drift(w, dt, {});
+    cells.barostat_drift(w, virial);
+    wrap_free_discs(w);
+    w.refresh_list();
+    if (step % 10 == 0) checked += check_every_contact_listed(w, step);
+  }
+  EXPECT_LT(w.cell.lx, 40.0);
+  EXPECT_GT(checked, 1000);
+  EXPECT_LT(w.list.builds(), steps / 20) << "builds: " << w.list.builds();
+  EXPECT_GE(w.list.builds(), 3);
 }
 
 }  // namespace
