@@ -94,8 +94,10 @@ void CellControl::barostat_drift(World& w, const double (&virial)[2][2]) {
     d.x[i] *= sx;
     d.y[i] *= sy;
   }
-  // Affine in each direction: only the stronger contraction brings pairs closer.
-  w.affine_contraction /= std::min({sx, sy, 1.0});
+  // Affine in each direction: the stronger contraction brings pairs closer, and an
+  // expansion magnifies the displacements recorded before it; either is bounded by the
+  // larger of s and 1/s.
+  w.affine_contraction *= std::max({sx, sy, 1 / sx, 1 / sy});
   cell.le_offset *= sx;
   cell.lx = new_lx;
   cell.ly = new_ly;

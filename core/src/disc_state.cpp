@@ -57,10 +57,6 @@ std::size_t DiscState::add(double px, double py, double r, double density, DiscK
   return i;
 }
 
-}  // namespace shearcell
-
-namespace shearcell {
-
 void DiscState::renumber_along_z_curve(std::size_t count, double cell, double y0) {
   count = std::min(count, size());
   std::vector<std::uint64_t> key(count);

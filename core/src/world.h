@@ -35,7 +35,8 @@ struct World {
   // neighbour-list bookkeeping since the last build: the discs' displacements (about the
   // streaming profile under Lees-Edwards, see streaming_rate()), how far images moved, the
   // Lees-Edwards strain, and how far the periodic cell's affine scalings (compression,
-  // barostat) shrank a distance: the product of 1/f over the steps' factors f < 1
+  // barostat) shrank a distance or magnified a recorded displacement: the product over the
+  // steps of max(f, 1/f) for their factors f
   std::vector<double> disp_x, disp_y;
   double max_disp2 = 0, box_motion = 0, sheared_strain = 0, affine_contraction = 1;
   double max_radius = 0;

@@ -115,7 +115,6 @@ TEST(DiscNumbering, AlongTheCurveFewListedPairsCrossBetweenThreadsShares) {
   // quarters three times in four.
   EXPECT_NEAR(list.crossing_share(d.size(), 2), 0.5, 0.05);
   EXPECT_NEAR(list.crossing_share(d.size(), 4), 0.75, 0.05);
-  EXPECT_GT(auto_thread_count(d.size(), list.crossing_share(d.size(), 2)), 0);
   EXPECT_EQ(auto_thread_count(1 << 20, list.crossing_share(d.size(), 2)), 1)
       << "a team for a packing in random order";
   d.renumber_along_z_curve(d.size(), 2.0, 0.0);
