@@ -13,6 +13,11 @@ read -r -a replicas <<<"${3:?replica counts per side, e.g. \"1 4\"}"
 shift 3
 (($#)) || { echo "give at least one core_throughput binary" >&2; exit 2; }
 for b in "$@"; do [ -x "$b" ] || { echo "not an executable: $b" >&2; exit 2; }; done
+[[ $rounds =~ ^[1-9][0-9]*$ && $repeat =~ ^[1-9][0-9]*$ ]] ||
+  { echo "ROUNDS and REPEAT are whole numbers of at least 1" >&2; exit 2; }
+for k in "${replicas[@]}"; do
+  [[ $k =~ ^[1-9][0-9]*$ ]] || { echo "a replica count per side is a whole number of at least 1, not '$k'" >&2; exit 2; }
+done
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "date: $(date -u +%FT%TZ)  rounds: $rounds  repeats: $repeat"
 results=$(mktemp)

@@ -12,7 +12,8 @@ n=${2:?disc count}
 steps=${3:?shear steps}
 shift 3
 (($#)) || { echo "give at least one shearcell binary" >&2; exit 2; }
-[[ $n =~ ^[0-9]+$ && $steps =~ ^[0-9]+$ ]] || { echo "N and SHEAR_STEPS are whole numbers" >&2; exit 2; }
+[[ $rounds =~ ^[1-9][0-9]*$ && $n =~ ^[1-9][0-9]*$ && $steps =~ ^[0-9]+$ ]] ||
+  { echo "ROUNDS and N are whole numbers of at least 1, SHEAR_STEPS a whole number" >&2; exit 2; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 sed "s/\"count\": 1024/\"count\": $n/; s/\"steps\": 20000/\"steps\": $steps/" \
