@@ -15,7 +15,7 @@
 namespace shearcell {
 
 /// Small enough that the shares stay balanced and a test's 64 discs split between threads;
-/// a million discs' blocks are 65536 partial sums, added in ~0.1 ms.
+/// a million discs give 65536 partial sums per sum.
 inline constexpr std::size_t kSumBlock = 16;
 
 /// The nearest block boundary to `disc`, at most `discs`.

@@ -322,8 +322,10 @@ struct Simulation::Impl {
     wall_control.update_forces(world);
     const double box_work = cells.take_box_work();
     if (balancing) {
-      const auto [spin_before, kinetic_xy] = step_sums.before_threshold.total();
-      const double blocked = spin_sums ? spin_before - step_sums.after_threshold.total()[0] : 0.0;
+      // Each sum is read only where this step added it.
+      const auto before = step_sums.before_threshold.total();
+      const double blocked = spin_sums ? before[0] - step_sums.after_threshold.total()[0] : 0.0;
+      const double kinetic_xy = shear_sum ? before[1] : 0.0;
       balance.tracker.add_step(
           balance.boundary_work_of_step(world, tally.virial, kinetic_xy, box_work, dt),
           tally.dissipated + blocked);
