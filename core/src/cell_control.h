@@ -27,6 +27,9 @@ class CellControl {
     barostat_y_ = barostat_y;
   }
   bool barostat() const { return barostat_x_ || barostat_y_; }
+  /// Whether a barostat holds the confining pressure in some stage: its first step reads
+  /// the stress of the pass before it, whatever stage that pass was in.
+  bool controls_pressure(const World& w) const { return confining() > 0 && !w.walls(); }
 
   /// Compress phase 0: shrinks the cell (or lowers the top wall) towards the stage's
   /// target at kCompressionRatePerContactTime, slowing down as the load builds up.

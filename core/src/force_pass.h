@@ -23,6 +23,9 @@ namespace shearcell {
 enum class PassMode {
   forces,  ///< forces only (most steps)
   virial,  ///< + the contact stress sum (barostat steps)
+  /// + the contact stress sum's xy alone, in parts per block of first discs (the energy
+  /// ledger of a Lees-Edwards shear, every step: a sixth of a frictionless step as `virial`)
+  shear_virial,
   record,  ///< + the contacts, fabric, counts (output steps)
   probe,   ///< a record of the current state that writes nothing (outputs outside the schedule)
 };
@@ -52,6 +55,7 @@ struct PairOutcome {
 /// Sums over the contacts of one pass (all in the units of sum f d, not yet / V).
 struct PassTally {
   double virial[2][2] = {{0, 0}, {0, 0}};  ///< sum f_alpha d_beta, f on i, d = r_i - r_j
+                                           ///< (shear_virial: [0][1] only)
   double max_overlap_ratio = 0;            ///< max h / R_ij
   std::int32_t worst_i = -1, worst_j = -1;
   double dissipated = 0;  ///< energy the contacts took out of the motion in this step
@@ -100,7 +104,7 @@ struct PassTally {
 using ForcePassFn = void (*)(DiscState&, NeighborList&, const CellGeometry&, const LawParameters&,
                              double dt, PassTally&, WorkerTeam* team);
 
-/// The instantiation for these laws and this mode (forces, virial or record).
+/// The instantiation for these laws and this mode (forces, virial, shear_virial or record).
 ForcePassFn select_force_pass(const LawParameters& laws, PassMode mode);
 
 /// A probe measures what a record pass would, from the same kernel and to the same bits,

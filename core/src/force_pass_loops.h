@@ -194,16 +194,29 @@ inline bool may_exceed(const PairOutcome& o, double ratio) {
   return o.overlap > ratio * o.r_ij * (1 - 1e-9);
 }
 
-/// The virial is summed per first disc of the pairs, then over discs in order: the serial
-/// and the threaded pass use this one order, so they agree to the bit.
+/// The virial is summed in parts, one per first disc of the pairs (shear_virial: per block
+/// of first discs), then over the parts in order: the serial and the threaded pass use this
+/// one order (a thread's share holds whole blocks), so they agree to the bit.
+template <PassMode Mode>
 struct VirialSum {
   double total[2][2] = {{0, 0}, {0, 0}};
   double part[2][2] = {{0, 0}, {0, 0}};
+  /// The part pair k's terms go to, from its first disc. A part per disc keeps the bits
+  /// the records and the barostat had before the blocks; a part per block closes 16 times
+  /// less often, which the ledger's every step notices.
+  static std::int32_t part_of(std::int32_t first) {
+    if constexpr (Mode == PassMode::shear_virial)
+      return first / static_cast<std::int32_t>(kSumBlock);
+    else
+      return first;
+  }
   void add(const PairOutcome& o) {
-    part[0][0] += o.fx * o.dx;
     part[0][1] += o.fx * o.dy;
-    part[1][0] += o.fy * o.dx;
-    part[1][1] += o.fy * o.dy;
+    if constexpr (Mode != PassMode::shear_virial) {
+      part[0][0] += o.fx * o.dx;
+      part[1][0] += o.fy * o.dx;
+      part[1][1] += o.fy * o.dy;
+    }
   }
   void close_part() { add_part(take_part()); }
   /// The part summed so far, and a fresh one (a thread's parts, added later in order).
@@ -311,8 +324,8 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
   const std::size_t pairs = list.size();
   double dissipated = 0, max_ratio = 0;
   std::int32_t worst_i = -1, worst_j = -1;
-  VirialSum virial;
-  std::int32_t current_first = pairs ? first[0] : 0;
+  VirialSum<Mode> virial;
+  std::int32_t current_part = pairs ? virial.part_of(first[0]) : 0;
   for (std::size_t k = 0; k < pairs; ++k) {
     const PairOutcome o = kernel(k);
     dissipated += o.dissipated;
@@ -329,9 +342,9 @@ void serial_pass(typename PassTarget<Mode>::Discs& d, typename PassTarget<Mode>:
       worst_j = static_cast<std::int32_t>(j);
     }
     if constexpr (Mode != PassMode::forces) {
-      if (first[k] != current_first) {
+      if (virial.part_of(first[k]) != current_part) {
         virial.close_part();
-        current_first = first[k];
+        current_part = virial.part_of(first[k]);
       }
       virial.add(o);
     }
@@ -444,8 +457,9 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     const auto owned_end = static_cast<std::int32_t>(end);
     double dissipated = 0, max_ratio = 0;  // in locals: the tally is written once
     std::int64_t worst = -1;
-    VirialSum virial;
-    std::int32_t current_first = mine.pair_begin < mine.pair_end ? list.first_[mine.pair_begin] : 0;
+    VirialSum<Mode> virial;
+    std::int32_t current_part =
+        mine.pair_begin < mine.pair_end ? virial.part_of(list.first_[mine.pair_begin]) : 0;
     std::size_t next_crossing = 0;
     const PairOutcome apart;  // a crossing pair at rest that stays apart: nothing to add
     for (std::size_t k = mine.pair_begin; k < mine.pair_end; ++k) {
@@ -465,9 +479,9 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
         worst = static_cast<std::int64_t>(k);
       }
       if constexpr (Mode != PassMode::forces) {
-        if (i != current_first) {
+        if (virial.part_of(i) != current_part) {
           mine.virial_parts.push_back(virial.take_part());
-          current_first = i;
+          current_part = virial.part_of(i);
         }
         virial.add(o);
       }
@@ -478,7 +492,7 @@ void threaded_pass(DiscState& d, NeighborList& list, const CellGeometry& geom,
     mine.worst = worst;
   });
   if constexpr (Mode != PassMode::forces) {
-    VirialSum virial;  // the serial pass's order: part after part, in list order
+    VirialSum<Mode> virial;  // the serial pass's order: part after part, in list order
     for (const PassTally::Slice& slice_of_pairs : slices)
       for (const auto& part : slice_of_pairs.virial_parts) virial.add_part(part);
     std::copy(&virial.total[0][0], &virial.total[0][0] + 4, &tally.virial[0][0]);
@@ -526,6 +540,8 @@ ForcePassFn pick_mode(PassMode mode) {
       return &force_pass<Normal, Tangential, Rolling, PassMode::forces>;
     case PassMode::virial:
       return &force_pass<Normal, Tangential, Rolling, PassMode::virial>;
+    case PassMode::shear_virial:
+      return &force_pass<Normal, Tangential, Rolling, PassMode::shear_virial>;
     case PassMode::record:
       return &force_pass<Normal, Tangential, Rolling, PassMode::record>;
     case PassMode::probe:

@@ -54,7 +54,8 @@ struct Simulation::Impl {
 
   // stage configuration (derived, not state)
   LawParameters laws;
-  ForcePassFn pass_forces = nullptr, pass_virial = nullptr, pass_record = nullptr;
+  ForcePassFn pass_forces = nullptr, pass_virial = nullptr, pass_shear_virial = nullptr,
+              pass_record = nullptr;
   ProbePassFn pass_probe = nullptr;
   bool observer_reads_contact_forces = false;  ///< RunObserver::wants_contact_forces, per run
   SpinSettings spin;
@@ -196,6 +197,7 @@ struct Simulation::Impl {
     laws = LawParameters::from(st && st->contact ? *st->contact : scene.contact);
     pass_forces = select_force_pass(laws, PassMode::forces);
     pass_virial = select_force_pass(laws, PassMode::virial);
+    pass_shear_virial = select_force_pass(laws, PassMode::shear_virial);
     pass_record = select_force_pass(laws, PassMode::record);
     pass_probe = select_probe_pass(laws);
     laws.threshold.begin_stage(d());
@@ -203,7 +205,7 @@ struct Simulation::Impl {
     spin.torque_active = laws.makes_torque();
     spin.spin_any = spin.torque_active || std::any_of(d().omega.begin(), d().omega.end(),
                                                       [](double w) { return w != 0; });
-    const bool pressure = cells.confining() > 0 && !world.walls();
+    const bool pressure = cells.controls_pressure(world);
     const StageKind kind = st ? st->kind : StageKind::run;
     const bool compress_held = kind == StageKind::compress && cursor.compress_phase >= 1;
     cells.configure(
@@ -282,12 +284,16 @@ struct Simulation::Impl {
 
     // 4. forces
     const bool balancing = balance.tracker.balancing();
-    const bool need_virial = cells.barostat() || compressing || record ||
-                             (st && st->until.pressure_tolerance) ||
-                             (balancing && lees_edwards_shear(world));
-    (record        ? pass_record
-     : need_virial ? pass_virial
-                   : pass_forces)(world.d, world.list, world.geometry(), laws, dt, tally, team);
+    // The cell's stress (the barostat, a compression, the pressure criteria, a record) needs
+    // the contact virial and the kinetic stress; the ledger of a Lees-Edwards shear needs
+    // the contact virial's xy only (its kinetic part is the shear sum below).
+    const bool need_stress = cells.controls_pressure(world) || compressing || record ||
+                             (st && st->until.pressure_tolerance);
+    const bool need_shear_virial = balancing && lees_edwards_shear(world);
+    (record             ? pass_record
+     : need_stress       ? pass_virial
+     : need_shear_virial ? pass_shear_virial
+                         : pass_forces)(world.d, world.list, world.geometry(), laws, dt, tally, team);
     // 5. on each thread's discs, whose forces its pass made final: the threshold, the second
     // half kick (and a compression's drag). Beside them the ledger's sums, the spin before
     // and after the threshold (its reset of the spin is dissipation too) and the
@@ -314,7 +320,7 @@ struct Simulation::Impl {
         });
       share_results[static_cast<std::size_t>(t)] = second_kick(world, dt, spin, r);
       if (drag) drag_free_discs(world, drag_factor, r);
-      if (need_virial)
+      if (need_stress)
         step_sums.kinetic_stress.add(r.begin, r.end, free, [&](std::size_t i) {
           return CellControl::kinetic_stress_terms(world, i);
         });
@@ -332,7 +338,7 @@ struct Simulation::Impl {
     }
     double check = 0;
     for (const double sum : share_results) check += sum;
-    if (need_virial) cells.update_stress(world, tally.virial, step_sums.kinetic_stress.total());
+    if (need_stress) cells.update_stress(world, tally.virial, step_sums.kinetic_stress.total());
     if (cells.barostat()) cells.barostat_kick(world, half);
     if (!compressing) wall_control.kick(world, half);
     if (world.walls()) wall_control.glue_vertical_velocity(world);

@@ -138,8 +138,13 @@ TEST(Determinism, ThreadCountDoesNotChangeTheRunOfAReadingWithEverySum) {
 // stress of the boundary work) and the kinetic stress of the barostat are summed on the
 // threads too: the balance is the same to the bit.
 TEST(Determinism, ThreadCountDoesNotChangeTheRun) {
-  for (auto type : {BoundaryType::lees_edwards, BoundaryType::walls}) {
-    Scene scene = generated_scene(type, 11);
+  // Under a confining pressure (the full virial on every step) and at constant volume (the
+  // contact virial's xy alone, summed per block of discs: PassMode::shear_virial).
+  const Scene scenes[] = {generated_scene(BoundaryType::lees_edwards, 11),
+                          generated_scene(BoundaryType::walls, 11),
+                          testing::constant_volume_shear(64, 0.05, 11)};
+  for (const Scene& scene : scenes) {
+    const BoundaryType type = scene.boundary.type;
     std::uint64_t reference = 0;
     EnergyBalance balance;
     for (int threads : {1, 2, 3}) {
@@ -161,7 +166,8 @@ TEST(Determinism, ThreadCountDoesNotChangeTheRun) {
         }
         continue;
       }
-      const std::string what = std::to_string(threads) + " threads, " + to_string(type);
+      const std::string what = std::to_string(threads) + " threads, " + to_string(type) +
+                               (scene.boundary.confining_pressure ? "" : " at constant volume");
       EXPECT_EQ(sim.state_hash(), reference) << what;
       EXPECT_EQ(e.boundary_work, balance.boundary_work) << what;
       EXPECT_EQ(e.dissipation, balance.dissipation) << what;

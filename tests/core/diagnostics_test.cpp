@@ -87,6 +87,18 @@ TEST(Diagnostics, ShearAtTheDefaultStepClosesTheBalanceWithoutWarnings) {
   }
 }
 
+// At constant volume the boundary work is the shear stress times the strain rate, read
+// from the contact virial's xy summed per block of discs (PassMode::shear_virial) on the
+// steps that record nothing: the balance closes as it does under a barostat.
+TEST(Diagnostics, ConstantVolumeShearClosesTheBalance) {
+  const RunResult r = run_scene(testing::constant_volume_shear(64, 0.1, 3));
+  ASSERT_EQ(r.status, RunStatus::succeeded) << (r.failure ? r.failure->message : "");
+  const EnergyBalance& e = r.diagnostics.energy;
+  EXPECT_GT(e.boundary_work, 0.5 * e.dissipation) << "the shear drives the dissipation";
+  EXPECT_GT(e.dissipation, 0);
+  EXPECT_LT(std::abs(e.residual), 0.03);
+}
+
 TEST(Diagnostics, ALargeStepOnAShearSceneWarnsNamingDtFraction) {
   const RunResult r = run_scene(sheared_packing(BoundaryType::lees_edwards, 0.2));
   const RunDiagnostics& d = r.diagnostics;

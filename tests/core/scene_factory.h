@@ -72,6 +72,18 @@ inline Scene small_sheared_packing(BoundaryType type, std::int64_t count, double
   return s;
 }
 
+/// The same packing sheared at constant volume (Lees-Edwards, no barostat): the energy
+/// ledger's boundary work comes from the contact virial's xy alone on most steps.
+inline Scene constant_volume_shear(std::int64_t count, double strain, std::uint64_t seed) {
+  Scene s = small_sheared_packing(BoundaryType::lees_edwards, count, strain, seed);
+  s.boundary.confining_pressure.reset();
+  s.boundary.solid_fraction = 0.84;
+  s.protocol[1].inertial_number.reset();
+  s.protocol[1].shear_rate = 0.05;
+  s.integration.characteristic_overlap = 0.01;  // no pressure to take h* from
+  return s;
+}
+
 inline double disc_mass(double r, double density = 1.0) {
   return density * std::numbers::pi * r * r;
 }
