@@ -106,6 +106,7 @@ for rep in 1 4 8 32; do
   s=$(steps_for "$n")
   if ((rep <= lammps_max_rep)); then
     lf=$(lammps full "$rep" "$s"); row lammps full "$n" 1 "$s" "$lf"
+    ((rep == 1)) && row lammps-whole full "$n" 1 "$s" "$lf"  # one tile is a whole packing
   fi
   if ((rep <= ours_max_rep)); then
     of=$(ours full "$rep" "$s" 1); row shearcell full "$n" 1 "$s" "$of"
@@ -117,6 +118,7 @@ for rep in 1 4 8 32; do
   fi
   if ((rep <= 4 && rep <= lammps_max_rep && rep <= ours_max_rep)); then
     lh=$(lammps hertz "$rep" "$s"); row lammps hertz_tangential "$n" 1 "$s" "$lh"
+    ((rep == 1)) && row lammps-whole hertz_tangential "$n" 1 "$s" "$lh"
     oh=$(ours hertz_tangential "$rep" "$s" 1); row shearcell hertz_tangential "$n" 1 "$s" "$oh"
     echo "    Hertz + tangential: shearcell / LAMMPS gran/hertz/history = x$(ratio "$(cpu_of "$oh")" "$(cpu_of "$lh")") (CPU rate, LAMMPS on tiles)"
     if ((rep > 1 && rep <= lammps_whole_max_rep)); then
