@@ -290,10 +290,14 @@ struct Simulation::Impl {
     const bool need_stress = cells.controls_pressure(world) || compressing || record ||
                              (st && st->until.pressure_tolerance);
     const bool need_shear_virial = balancing && lees_edwards_shear(world);
-    (record             ? pass_record
-     : need_stress       ? pass_virial
-     : need_shear_virial ? pass_shear_virial
-                         : pass_forces)(world.d, world.list, world.geometry(), laws, dt, tally, team);
+    ForcePassFn pass = pass_forces;
+    if (record)
+      pass = pass_record;
+    else if (need_stress)
+      pass = pass_virial;
+    else if (need_shear_virial)
+      pass = pass_shear_virial;
+    pass(world.d, world.list, world.geometry(), laws, dt, tally, team);
     // 5. on each thread's discs, whose forces its pass made final: the threshold, the second
     // half kick (and a compression's drag). Beside them the ledger's sums, the spin before
     // and after the threshold (its reset of the spin is dissipation too) and the

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -87,16 +88,48 @@ TEST(Diagnostics, ShearAtTheDefaultStepClosesTheBalanceWithoutWarnings) {
   }
 }
 
-// At constant volume the boundary work is the shear stress times the strain rate, read
-// from the contact virial's xy summed per block of discs (PassMode::shear_virial) on the
-// steps that record nothing: the balance closes as it does under a barostat.
-TEST(Diagnostics, ConstantVolumeShearClosesTheBalance) {
-  const RunResult r = run_scene(testing::constant_volume_shear(64, 0.1, 3));
+/// The shear's recorded sigma_xy (contact + kinetic) against its strain.
+class ShearStressRecords : public RunObserver {
+ public:
+  void on_observables(const ObservableRecord& r) override {
+    if (r.stage != "shear") return;
+    strain.push_back(r.strain);
+    sigma_xy.push_back(r.stress[0][1] + r.stress_kinetic[0][1]);
+    solid_fraction = r.solid_fraction;
+  }
+  std::vector<double> strain, sigma_xy;
+  double solid_fraction = 0;
+};
+
+// At constant volume the boundary work is -V times the integral of sigma_xy over the strain.
+// The ledger sums it every step from the contact virial's xy alone, per block of discs
+// (PassMode::shear_virial); the records measure sigma_xy with the full record pass, an
+// independent route. Both agree, and the balance closes as it does under a barostat.
+TEST(Diagnostics, ConstantVolumeShearWorkIsTheIntegralOfTheRecordedShearStress) {
+  Scene scene = testing::constant_volume_shear(64, 0.1, 3);
+  scene.output.observables_every = Interval{IntervalUnit::steps, 2};
+  Simulation sim(scene);
+  ASSERT_FALSE(sim.setup_failure()) << sim.setup_failure()->message;
+  ShearStressRecords records;
+  const RunResult r = testing::run_to_end(sim, records);
   ASSERT_EQ(r.status, RunStatus::succeeded) << (r.failure ? r.failure->message : "");
   const EnergyBalance& e = r.diagnostics.energy;
   EXPECT_GT(e.boundary_work, 0.5 * e.dissipation) << "the shear drives the dissipation";
   EXPECT_GT(e.dissipation, 0);
   EXPECT_LT(std::abs(e.residual), 0.03);
+
+  ASSERT_GT(records.strain.size(), 1000u);
+  double area = 0;
+  for (std::size_t i = 0; i < sim.discs().size(); ++i)
+    area += std::numbers::pi * sim.discs().radius[i] * sim.discs().radius[i];
+  const double volume = area / records.solid_fraction;
+  // The trapezoid over the records, from the stage's start (strain 0, the first record's
+  // stress): the ledger's is the same rule over every step.
+  double integral = records.sigma_xy.front() * records.strain.front();
+  for (std::size_t k = 1; k < records.strain.size(); ++k)
+    integral += 0.5 * (records.sigma_xy[k] + records.sigma_xy[k - 1]) *
+                (records.strain[k] - records.strain[k - 1]);
+  EXPECT_NEAR(e.boundary_work, -volume * integral, 5e-4 * e.boundary_work);
 }
 
 TEST(Diagnostics, ALargeStepOnAShearSceneWarnsNamingDtFraction) {
