@@ -8,7 +8,7 @@
 #   scripts/bench_vs_lammps.sh [REPEAT] [STEPS]      (STEPS at 1024 discs; fewer for more discs)
 # LAMMPS runs the deck's replicated tiles (its `replicate`) and, from 4096 discs, a packing
 # the deck compressed whole at N ("lammps-whole"): tiles that repeat one arrangement repeat
-# one sequence of branch outcomes, which a core runs faster (1.4x for LAMMPS at 16384 discs,
+# one sequence of branch outcomes, which a core runs faster (1.5-1.7x for LAMMPS at 16384 discs,
 # docs/performance.md). Ours always renumbers the replicas along a Z-curve, like a packing
 # drawn whole, so the ratios are quoted against lammps-whole.
 # Environment: LAMMPS_MAX_REP (default 8: LAMMPS up to 65536 discs), LAMMPS_WHOLE_MAX_REP
@@ -23,6 +23,9 @@ steps=${2:-20000}
 # the shared anchors sit beside the main checkout (also when this is a git worktree of it)
 main_checkout=$(cd "$(git rev-parse --git-common-dir 2>/dev/null || echo .git)/.." && pwd)
 deck=${LAMMPS_DECK:-$main_checkout/../shared/anchors/lammps/in.shear2d}
+# the deck writes its prepared packing as prep_${seed}.data, seed being its own default
+deck_seed=$(awk '$1 == "variable" && $2 == "seed" && $3 == "index" {print $4}' "$deck")
+[ -n "$deck_seed" ] || { echo "no 'variable seed index' in $deck" >&2; exit 2; }
 build=${BUILD_DIR:-build}
 lammps_max_rep=${LAMMPS_MAX_REP:-8}
 lammps_whole_max_rep=${LAMMPS_WHOLE_MAX_REP:-4}
@@ -72,7 +75,7 @@ lammps_whole() {
   local packing=whole_$1_$2
   if [ ! -f "$work/prep_$packing.data" ]; then
     (cd "$work" && lmp -in in.shear2d -var PAIR "$1" -var N "$2" -var NSTEP 0 -log none \
-      >prep.txt 2>&1 && mv prep_4321.data "prep_$packing.data") ||
+      >prep.txt 2>&1 && mv "prep_$deck_seed.data" "prep_$packing.data") ||
       { echo "LAMMPS could not prepare $2 discs: $(tail -3 "$work/prep.txt")" >&2; return 1; }
   fi
   lammps_timed in.timed -var PAIR "$1" -var REP 1 -var NSTEP "$3" -var seed "$packing"

@@ -24,7 +24,8 @@ enum class PassMode {
   forces,  ///< forces only (most steps)
   virial,  ///< + the contact stress sum (barostat steps)
   /// + the contact stress sum's xy alone, in parts per block of first discs (the energy
-  /// ledger of a Lees-Edwards shear, every step: a sixth of a frictionless step as `virial`)
+  /// ledger of a Lees-Edwards shear, every step; `virial` and the kinetic stress in its
+  /// place cost a tenth of a frictionless step)
   shear_virial,
   record,  ///< + the contacts, fabric, counts (output steps)
   probe,   ///< a record of the current state that writes nothing (outputs outside the schedule)

@@ -286,16 +286,16 @@ struct Simulation::Impl {
     const bool balancing = balance.tracker.balancing();
     // The cell's stress (the barostat, a compression, the pressure criteria, a record) needs
     // the contact virial and the kinetic stress; the ledger of a Lees-Edwards shear needs
-    // the contact virial's xy only (its kinetic part is the shear sum below).
+    // the contact virial's xy only, and the kinetic shear sum below.
     const bool need_stress = cells.controls_pressure(world) || compressing || record ||
                              (st && st->until.pressure_tolerance);
-    const bool need_shear_virial = balancing && lees_edwards_shear(world);
+    const bool ledger_shear = balancing && lees_edwards_shear(world);
     ForcePassFn pass = pass_forces;
     if (record)
       pass = pass_record;
     else if (need_stress)
       pass = pass_virial;
-    else if (need_shear_virial)
+    else if (ledger_shear)
       pass = pass_shear_virial;
     pass(world.d, world.list, world.geometry(), laws, dt, tally, team);
     // 5. on each thread's discs, whose forces its pass made final: the threshold, the second
@@ -303,7 +303,6 @@ struct Simulation::Impl {
     // and after the threshold (its reset of the spin is dissipation too) and the
     // Lees-Edwards kinetic shear stress, and the kinetic stress after the kick.
     const bool spin_sums = balancing && laws.threshold.enabled;
-    const bool shear_sum = balancing && lees_edwards_shear(world);
     const bool drag = st && st->kind == StageKind::compress;
     const double drag_factor =
         drag ? std::exp(-dt / (kCompressionDragContactTimes * times.contact_time())) : 1.0;
@@ -311,11 +310,11 @@ struct Simulation::Impl {
     laws::ThresholdPolicy::size_for_apply(world.d);
     step_sums.size_for(world.size());
     on_disc_shares([&](int t, DiscRange r) {
-      if (spin_sums || shear_sum)
+      if (spin_sums || ledger_shear)
         step_sums.before_threshold.add(r.begin, r.end, free, [&](std::size_t i) {
           return std::array<double, 2>{
               spin_sums ? world.rotational_energy_of(i) : 0.0,
-              shear_sum ? EnergyLedger::kinetic_shear_term(world, i) : 0.0};
+              ledger_shear ? EnergyLedger::kinetic_shear_term(world, i) : 0.0};
         });
       laws.threshold.apply(world.d, free, r.begin, r.end);
       if (spin_sums)
@@ -335,7 +334,7 @@ struct Simulation::Impl {
       // Each sum is read only where this step added it.
       const auto before = step_sums.before_threshold.total();
       const double blocked = spin_sums ? before[0] - step_sums.after_threshold.total()[0] : 0.0;
-      const double kinetic_xy = shear_sum ? before[1] : 0.0;
+      const double kinetic_xy = ledger_shear ? before[1] : 0.0;
       balance.tracker.add_step(
           balance.boundary_work_of_step(world, tally.virial, kinetic_xy, box_work, dt),
           tally.dissipated + blocked);
