@@ -20,6 +20,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 repeat=${1:-3}
 steps=${2:-20000}
+[[ $repeat =~ ^[1-9][0-9]*$ && $steps =~ ^[1-9][0-9]*$ ]] ||
+  { echo "REPEAT and STEPS are whole numbers of at least 1, not '$repeat' and '$steps'" >&2; exit 2; }
 # the shared anchors sit beside the main checkout (also when this is a git worktree of it)
 main_checkout=$(cd "$(git rev-parse --git-common-dir 2>/dev/null || echo .git)/.." && pwd)
 deck=${LAMMPS_DECK:-$main_checkout/../shared/anchors/lammps/in.shear2d}
