@@ -203,7 +203,8 @@ struct VirialSum {
   double part[2][2] = {{0, 0}, {0, 0}};
   /// The part pair k's terms go to, from its first disc. A part per disc keeps the bits
   /// the records and the barostat had before the blocks. A part per block closes 16 times
-  /// less often: the ledger's pass ran 2-5% faster so at 16384 discs (2026-12-24).
+  /// less often: a step ran 3-6% faster so at 16384 discs, and the full model 2% slower at
+  /// 1024 (2026-12-24, against parts per disc).
   static std::int32_t part_of(std::int32_t first) {
     if constexpr (Mode == PassMode::shear_virial)
       return first / static_cast<std::int32_t>(kSumBlock);
